@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(smd VERSION 0.1.0 LANGUAGES CXX)
+
+# smd: Shape-conditioned Motion Diffusion. See README.md.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  # Numerical code is unusable at -O0; RelWithDebInfo keeps asserts off and symbols on.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+option(SMD_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SMD_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Torch REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spectra REQUIRED)
+find_package(absl REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(BLAS REQUIRED)
+find_library(LAPACKE_LIBRARY lapacke REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(tools)
+
+if(SMD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SMD_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,5 @@
+add_executable(smd
+  smd/main.cc
+  smd/basis_command.cc
+)
+target_link_libraries(smd PRIVATE smd_core CLI11::CLI11)

@@ -1,0 +1,20 @@
+// The subcommands of the offline `smd` tool. Each Add*Command registers its options on
+// `app` and a callback that runs it; the process exit code is set through `exit_code`.
+#ifndef SMD_TOOLS_SMD_COMMANDS_H_
+#define SMD_TOOLS_SMD_COMMANDS_H_
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace smd::tools {
+
+// Where cached artefacts (spectral bases) live: $SMD_CACHE_DIR, else
+// $XDG_CACHE_HOME/smd, else ~/.cache/smd.
+std::string DefaultCacheDirectory();
+
+void AddBasisCommand(CLI::App& app, int* exit_code);
+
+}  // namespace smd::tools
+
+#endif  // SMD_TOOLS_SMD_COMMANDS_H_
