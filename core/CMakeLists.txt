@@ -1,26 +1,8 @@
-# smd_core: everything that is not gRPC. Grouped by layer; each folder is one area.
-add_library(smd_core
-  util/blas_info.cc
-  util/byte_io.cc
-  util/checksum.cc
-  util/file_util.cc
-  util/torch_status.cc
-  geometry/mesh.cc
-  geometry/obj_io.cc
-  geometry/ply_io.cc
-  geometry/mesh_io.cc
-  geometry/topology.cc
-  geometry/submesh.cc
-  geometry/vertex_groups.cc
-  spectral/laplacian.cc
-  spectral/eigensolver.cc
-  spectral/spectral_basis.cc
-  spectral/basis_file.cc
-  spectral/basis_cache.cc
-  spectral/transform.cc
-  spectral/tensor_transform.cc
-  spectral/reconstruction_error.cc
-)
+# smd_core: everything that is not gRPC. One folder per layer (util, geometry, spectral,
+# body, ...); every .cc under core/ is part of the library, so adding a file to a layer
+# needs no edit here. CONFIGURE_DEPENDS re-globs on every build.
+file(GLOB_RECURSE SMD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(smd_core ${SMD_CORE_SOURCES})
 target_include_directories(smd_core PUBLIC ${PROJECT_SOURCE_DIR})
 # EIGEN_USE_BLAS sends Eigen's dense products (Spectra's restarts, the transforms) to
 # OpenBLAS: several times faster on these machines than Eigen's own kernels. It must be

@@ -1,1 +1,22 @@
-
+# One GoogleTest binary per layer folder (tests/<layer>/*_test.cc), each registered with
+# CTest test by test. Linking against LibTorch is the slow step, so layers share a binary.
+include(GoogleTest)
+file(GLOB SMD_TEST_LAYERS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(layer_dir ${SMD_TEST_LAYERS})
+  if(NOT IS_DIRECTORY ${layer_dir})
+    continue()
+  endif()
+  get_filename_component(layer ${layer_dir} NAME)
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${layer_dir}/*.cc)
+  if(NOT layer_sources)
+    continue()
+  endif()
+  add_executable(smd_${layer}_tests ${layer_sources})
+  target_link_libraries(smd_${layer}_tests PRIVATE smd_core GTest::gtest GTest::gtest_main GTest::gmock)
+  # Tests find ../shared/data through SMD_SHARED_DATA (set here, overridable at run time).
+  target_compile_definitions(smd_${layer}_tests PRIVATE
+    SMD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(smd_${layer}_tests
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "SMD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
