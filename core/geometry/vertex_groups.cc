@@ -5,7 +5,10 @@
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/submesh.h"
 #include "core/util/file_util.h"
+#include "core/util/status_macros.h"
 
 namespace smd {
 
@@ -44,6 +47,18 @@ absl::StatusOr<VertexGroups> ReadVertexGroups(const std::string& path) {
   absl::StatusOr<std::string> text = ReadFileToString(path);
   if (!text.ok()) return text.status();
   return ParseVertexGroups(*text, path);
+}
+
+absl::StatusOr<Mesh> ReadMeshGroup(const std::string& mesh_path, const std::string& groups_path,
+                                   const std::string& group) {
+  SMD_ASSIGN_OR_RETURN(Mesh mesh, ReadMesh(mesh_path));
+  SMD_ASSIGN_OR_RETURN(VertexGroups groups, ReadVertexGroups(groups_path));
+  const auto it = groups.find(group);
+  if (it == groups.end()) {
+    return absl::NotFoundError(absl::StrCat(groups_path, ": no vertex group '", group, "'"));
+  }
+  SMD_ASSIGN_OR_RETURN(SubMesh sub, SelectVertices(mesh, it->second));
+  return std::move(sub.mesh);
 }
 
 }  // namespace smd

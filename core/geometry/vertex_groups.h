@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/geometry/mesh.h"
 
 namespace smd {
 
@@ -22,6 +23,14 @@ using VertexGroups = std::map<std::string, std::vector<int>>;  // name -> ascend
 absl::StatusOr<VertexGroups> ParseVertexGroups(const std::string& json_text,
                                                const std::string& source);
 absl::StatusOr<VertexGroups> ReadVertexGroups(const std::string& path);
+
+// Reads the mesh at `mesh_path` (.obj or .ply) and keeps only the vertex group `group`
+// of the groups file, faces re-indexed (see submesh.h). NOT_FOUND naming the groups file
+// if it has no such group.
+//
+//   ReadMeshGroup(".../3dobjs/base.obj", ".../basemesh_vertex_groups.json", "body")
+absl::StatusOr<Mesh> ReadMeshGroup(const std::string& mesh_path, const std::string& groups_path,
+                                   const std::string& group);
 
 }  // namespace smd
 

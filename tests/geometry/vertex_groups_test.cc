@@ -38,14 +38,16 @@ TEST(VertexGroups, MakeHumanBodyGroupIsOneClosedComponent) {
   EXPECT_EQ(base->num_vertices(), 19158);
   absl::StatusOr<VertexGroups> groups = ReadVertexGroups(json);
   ASSERT_TRUE(groups.ok()) << groups.status();
-  absl::StatusOr<SubMesh> body = SelectVertices(*base, groups->at("body"));
+  absl::StatusOr<Mesh> body = ReadMeshGroup(obj, json, "body");
   ASSERT_TRUE(body.ok()) << body.status();
-  const TopologyReport r = AnalyzeTopology(body->mesh);
+  const TopologyReport r = AnalyzeTopology(*body);
   EXPECT_EQ(r.vertices, 13380);
   EXPECT_EQ(r.components, 1);
   EXPECT_EQ(r.isolated_vertices, 0);
+  EXPECT_TRUE(r.closed_manifold());
+  EXPECT_EQ(ReadMeshGroup(obj, json, "no-such-group").status().code(), absl::StatusCode::kNotFound);
   // The MakeHuman body: 16.9 decimetres tall.
-  const float height = body->mesh.vertices.col(1).maxCoeff() - body->mesh.vertices.col(1).minCoeff();
+  const float height = body->vertices.col(1).maxCoeff() - body->vertices.col(1).minCoeff();
   EXPECT_NEAR(height, 16.9f, 0.3f);
 }
 

@@ -4,9 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/geometry/obj_io.h"
 #include "core/geometry/primitives.h"
-#include "core/geometry/submesh.h"
 #include "core/geometry/topology.h"
 #include "core/geometry/vertex_groups.h"
 #include "core/spectral/basis_cache.h"
@@ -162,15 +160,11 @@ TEST(BasisCache, ComputesOnceThenServesSmallerKFromTheCache) {
 TEST(SpectralBasis, MakeHumanBodyReconstructionErrorAtK256) {
   SMD_SHARED_FILE_OR_SKIP(obj, "makehuman/3dobjs/base.obj");
   SMD_SHARED_FILE_OR_SKIP(json, "makehuman/mesh_metadata/basemesh_vertex_groups.json");
-  absl::StatusOr<Mesh> base = ReadObj(obj);
-  ASSERT_TRUE(base.ok());
-  absl::StatusOr<VertexGroups> groups = ReadVertexGroups(json);
-  ASSERT_TRUE(groups.ok());
-  absl::StatusOr<SubMesh> body = SelectVertices(*base, groups->at("body"));
-  ASSERT_TRUE(body.ok());
-  const SpectralBasis basis = Basis(body->mesh, 256);
+  absl::StatusOr<Mesh> body = ReadMeshGroup(obj, json, "body");
+  ASSERT_TRUE(body.ok()) << body.status();
+  const SpectralBasis basis = Basis(*body, 256);
   absl::StatusOr<std::vector<ReconstructionStats>> table =
-      ReconstructionTable(basis, body->mesh.vertices, {128, 256});
+      ReconstructionTable(basis, body->vertices, {128, 256});
   ASSERT_TRUE(table.ok());
   // Decimetres -> mm. Reference values measured independently: 8.21 mm at k = 256.
   EXPECT_NEAR((*table)[1].mean * 100, 8.21, 0.05);

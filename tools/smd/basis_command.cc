@@ -10,7 +10,6 @@
 
 #include "absl/strings/str_format.h"
 #include "core/geometry/mesh_io.h"
-#include "core/geometry/submesh.h"
 #include "core/geometry/topology.h"
 #include "core/geometry/vertex_groups.h"
 #include "core/spectral/basis_cache.h"
@@ -55,20 +54,12 @@ absl::Status RunBasis(const BasisArgs& args) {
   const std::map<std::string, double> mm_per_unit = {{"m", 1000}, {"dm", 100}, {"cm", 10}, {"mm", 1}};
   const double to_mm = mm_per_unit.at(args.units);
 
-  SMD_ASSIGN_OR_RETURN(Mesh mesh, ReadMesh(args.mesh));
-  if (!args.group.empty()) {
-    if (args.groups_file.empty()) {
-      return absl::InvalidArgumentError("--group needs --groups FILE (the vertex-group JSON)");
-    }
-    SMD_ASSIGN_OR_RETURN(VertexGroups groups, ReadVertexGroups(args.groups_file));
-    const auto it = groups.find(args.group);
-    if (it == groups.end()) {
-      return absl::NotFoundError(
-          absl::StrFormat("%s: no vertex group '%s'", args.groups_file, args.group));
-    }
-    SMD_ASSIGN_OR_RETURN(SubMesh sub, SelectVertices(mesh, it->second));
-    mesh = std::move(sub.mesh);
+  if (!args.group.empty() && args.groups_file.empty()) {
+    return absl::InvalidArgumentError("--group needs --groups FILE (the vertex-group JSON)");
   }
+  SMD_ASSIGN_OR_RETURN(Mesh mesh, args.group.empty()
+                                      ? ReadMesh(args.mesh)
+                                      : ReadMeshGroup(args.mesh, args.groups_file, args.group));
   const int n = mesh.num_vertices();
   std::printf("mesh: %s%s\n", args.mesh.c_str(),
               args.group.empty() ? "" : absl::StrFormat(" (group '%s')", args.group).c_str());
