@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Configures and builds smd into ./build (or $SMD_BUILD_DIR). Used by the README's two
+# commands; safe to re-run (incremental).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir="${SMD_BUILD_DIR:-build}"
+jobs="${SMD_JOBS:-$(nproc)}"
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
+cmake --build "$build_dir" -j "$jobs"
