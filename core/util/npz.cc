@@ -1,0 +1,425 @@
+#include "core/util/npz.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <limits>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "core/util/file_util.h"
+#include "core/util/internal/zip.h"
+#include "core/util/status_macros.h"
+
+namespace smd {
+namespace {
+
+// The .npy format (numpy/lib/format.py, NEP 1): "\x93NUMPY", major and minor version
+// bytes, a little-endian header length (u16 for 1.0, u32 for 2.0/3.0), then an ASCII
+// (3.0: UTF-8) Python dict literal {'descr': ..., 'fortran_order': ..., 'shape': (...), }
+// padded with spaces and a final '\n'.
+constexpr char kMagic[] = "\x93NUMPY";
+constexpr size_t kMagicSize = 6;
+constexpr size_t kAlignment = 64;
+
+struct Header {
+  std::string descr;
+  bool fortran_order = false;
+  bool has_descr = false, has_order = false, has_shape = false;
+  std::vector<int64_t> shape;
+};
+
+// A recursive-descent reader for the small subset of Python literals NumPy writes: a dict
+// of string keys whose values are strings, True/False, or tuples of integers. A list value
+// (structured dtypes) is reported as such so the caller can refuse it by name.
+class HeaderParser {
+ public:
+  HeaderParser(absl::string_view text, absl::string_view source)
+      : text_(text), source_(source) {}
+
+  absl::StatusOr<Header> Parse() {
+    Header h;
+    SkipSpace();
+    SMD_RETURN_IF_ERROR(Expect('{'));
+    while (true) {
+      SkipSpace();
+      if (Peek() == '}') break;
+      SMD_ASSIGN_OR_RETURN(std::string key, ParseString());
+      SkipSpace();
+      SMD_RETURN_IF_ERROR(Expect(':'));
+      SkipSpace();
+      if (key == "descr") {
+        if (Peek() == '[') {
+          return absl::InvalidArgumentError(absl::StrCat(
+              source_, ": structured dtypes (a descr list) are not supported"));
+        }
+        SMD_ASSIGN_OR_RETURN(h.descr, ParseString());
+        h.has_descr = true;
+      } else if (key == "fortran_order") {
+        SMD_ASSIGN_OR_RETURN(h.fortran_order, ParseBool());
+        h.has_order = true;
+      } else if (key == "shape") {
+        SMD_ASSIGN_OR_RETURN(h.shape, ParseShape());
+        h.has_shape = true;
+      } else {
+        return Error(absl::StrCat("unexpected header key '", key, "'"));
+      }
+      SkipSpace();
+      if (Peek() == ',') {
+        ++pos_;
+        continue;
+      }
+      SkipSpace();
+      if (Peek() != '}') return Error("expected ',' or '}'");
+    }
+    if (!h.has_descr || !h.has_order || !h.has_shape) {
+      return Error("header lacks 'descr', 'fortran_order' or 'shape'");
+    }
+    return h;
+  }
+
+ private:
+  char Peek() const { return pos_ < text_.size() ? text_[pos_] : '\0'; }
+  void SkipSpace() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+  }
+  absl::Status Error(absl::string_view what) const {
+    return absl::InvalidArgumentError(absl::StrCat(source_, ": malformed .npy header at byte ",
+                                                   pos_, ": ", what, " in \"", text_, "\""));
+  }
+  absl::Status Expect(char c) {
+    if (Peek() != c) return Error(absl::StrCat("expected '", std::string(1, c), "'"));
+    ++pos_;
+    return absl::OkStatus();
+  }
+  absl::StatusOr<std::string> ParseString() {
+    const char quote = Peek();
+    if (quote != '\'' && quote != '"') return Error("expected a string");
+    const size_t end = text_.find(quote, pos_ + 1);
+    if (end == absl::string_view::npos) return Error("unterminated string");
+    std::string s(text_.substr(pos_ + 1, end - pos_ - 1));
+    pos_ = end + 1;
+    return s;
+  }
+  absl::StatusOr<bool> ParseBool() {
+    if (text_.substr(pos_, 4) == "True") {
+      pos_ += 4;
+      return true;
+    }
+    if (text_.substr(pos_, 5) == "False") {
+      pos_ += 5;
+      return false;
+    }
+    return Error("expected True or False");
+  }
+  absl::StatusOr<std::vector<int64_t>> ParseShape() {
+    std::vector<int64_t> shape;
+    SMD_RETURN_IF_ERROR(Expect('('));
+    while (true) {
+      SkipSpace();
+      if (Peek() == ')') break;
+      if (!std::isdigit(static_cast<unsigned char>(Peek()))) return Error("expected a dimension");
+      int64_t v = 0;
+      while (std::isdigit(static_cast<unsigned char>(Peek()))) {
+        if (v > (std::numeric_limits<int64_t>::max() - 9) / 10) return Error("dimension overflows");
+        v = v * 10 + (text_[pos_++] - '0');
+      }
+      if (Peek() == 'L') ++pos_;  // Python 2 long literal, e.g. (6890L, 3L)
+      shape.push_back(v);
+      SkipSpace();
+      if (Peek() == ',') {
+        ++pos_;
+        continue;
+      }
+      SkipSpace();
+      if (Peek() != ')') return Error("expected ',' or ')' in shape");
+    }
+    ++pos_;
+    return shape;
+  }
+
+  absl::string_view text_;
+  absl::string_view source_;
+  size_t pos_ = 0;
+};
+
+// Maps a descriptor to a dtype; *swap is set for big-endian multi-byte types.
+absl::StatusOr<NpyDtype> DtypeFromDescr(const std::string& descr, bool* swap,
+                                        absl::string_view source) {
+  *swap = false;
+  if (descr.size() >= 2) {
+    const char order = descr[0];
+    const std::string kind = descr.substr(1);
+    // '|' (not applicable) and '=' (native: little-endian on every smd host) and '<'.
+    const bool little = order == '<' || order == '|' || order == '=';
+    const bool big = order == '>';
+    if (little || big) {
+      NpyDtype dtype;
+      bool known = true;
+      if (kind == "f4") dtype = NpyDtype::kFloat32;
+      else if (kind == "f8") dtype = NpyDtype::kFloat64;
+      else if (kind == "i4") dtype = NpyDtype::kInt32;
+      else if (kind == "i8") dtype = NpyDtype::kInt64;
+      else if (kind == "u4") dtype = NpyDtype::kUInt32;
+      else if (kind == "u1") dtype = NpyDtype::kUInt8;
+      else if (kind == "b1") dtype = NpyDtype::kBool;
+      else known = false;
+      if (known) {
+        *swap = big && NpyItemSize(dtype) > 1;
+        return dtype;
+      }
+    }
+  }
+  std::string hint;
+  if (absl::StrContains(descr, "O")) {
+    hint = " (object arrays are Python pickles; convert the model with numpy first)";
+  } else if (absl::StrContains(descr, "U") || absl::StrContains(descr, "S")) {
+    hint = " (string arrays are not numeric)";
+  }
+  return absl::InvalidArgumentError(absl::StrCat(
+      source, ": unsupported dtype '", descr,
+      "'; supported: <f4 <f8 <i4 <i8 <u4 |u1 |b1 (and their big-endian forms)", hint));
+}
+
+// Reorders `n` elements of `item` bytes from Fortran order (first index fastest) to C
+// order (last index fastest) for `shape`.
+std::string FortranToC(const std::string& data, const std::vector<int64_t>& shape, size_t item) {
+  const int nd = static_cast<int>(shape.size());
+  if (nd < 2) return data;
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  std::string out(data.size(), '\0');
+  if (n == 0) return out;
+  std::vector<int64_t> fstride(nd);  // element strides of the Fortran layout
+  int64_t s = 1;
+  for (int d = 0; d < nd; ++d) {
+    fstride[d] = s;
+    s *= shape[d];
+  }
+  std::vector<int64_t> index(nd, 0);  // C-order counter
+  int64_t src = 0;
+  for (int64_t dst = 0; dst < n; ++dst) {
+    std::memcpy(&out[dst * item], &data[src * item], item);
+    for (int d = nd - 1; d >= 0; --d) {
+      if (++index[d] < shape[d]) {
+        src += fstride[d];
+        break;
+      }
+      src -= fstride[d] * (shape[d] - 1);
+      index[d] = 0;
+    }
+  }
+  return out;
+}
+
+template <typename Out>
+std::vector<Out> Convert(const NpyArray& a) {
+  const int64_t n = a.num_elements();
+  std::vector<Out> out(n);
+  auto fill = [&](auto tag) {
+    using In = decltype(tag);
+    for (int64_t i = 0; i < n; ++i) {
+      In v;
+      std::memcpy(&v, a.data.data() + i * sizeof(In), sizeof(In));
+      out[i] = static_cast<Out>(v);
+    }
+  };
+  switch (a.dtype) {
+    case NpyDtype::kFloat32: fill(float{}); break;
+    case NpyDtype::kFloat64: fill(double{}); break;
+    case NpyDtype::kInt32: fill(int32_t{}); break;
+    case NpyDtype::kInt64: fill(int64_t{}); break;
+    case NpyDtype::kUInt32: fill(uint32_t{}); break;
+    case NpyDtype::kUInt8: fill(uint8_t{}); break;
+    case NpyDtype::kBool:
+      for (int64_t i = 0; i < n; ++i) out[i] = static_cast<Out>(a.data[i] != 0);
+      break;
+  }
+  return out;
+}
+
+}  // namespace
+
+size_t NpyItemSize(NpyDtype dtype) {
+  switch (dtype) {
+    case NpyDtype::kFloat64:
+    case NpyDtype::kInt64:
+      return 8;
+    case NpyDtype::kFloat32:
+    case NpyDtype::kInt32:
+    case NpyDtype::kUInt32:
+      return 4;
+    case NpyDtype::kUInt8:
+    case NpyDtype::kBool:
+      return 1;
+  }
+  return 1;
+}
+
+absl::string_view NpyDescr(NpyDtype dtype) {
+  switch (dtype) {
+    case NpyDtype::kFloat32: return "<f4";
+    case NpyDtype::kFloat64: return "<f8";
+    case NpyDtype::kInt32: return "<i4";
+    case NpyDtype::kInt64: return "<i8";
+    case NpyDtype::kUInt32: return "<u4";
+    case NpyDtype::kUInt8: return "|u1";
+    case NpyDtype::kBool: return "|b1";
+  }
+  return "?";
+}
+
+int64_t NpyArray::num_elements() const {
+  int64_t n = 1;
+  for (int64_t d : shape) n *= d;
+  return n;
+}
+
+std::vector<float> NpyArray::ToFloat() const { return Convert<float>(*this); }
+std::vector<double> NpyArray::ToDouble() const { return Convert<double>(*this); }
+std::vector<int64_t> NpyArray::ToInt64() const { return Convert<int64_t>(*this); }
+
+absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes, absl::string_view source) {
+  if (bytes.size() < kMagicSize + 4 || bytes.substr(0, kMagicSize) != absl::string_view(kMagic, kMagicSize)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(source, ": not a .npy array (bad magic; expected \\x93NUMPY)"));
+  }
+  const uint8_t major = static_cast<uint8_t>(bytes[6]);
+  size_t header_size = 0;
+  size_t prefix = 0;
+  if (major == 1) {
+    uint16_t len;
+    std::memcpy(&len, bytes.data() + 8, 2);
+    header_size = len;
+    prefix = 10;
+  } else if (major == 2 || major == 3) {
+    if (bytes.size() < 12) {
+      return absl::DataLossError(absl::StrCat(source, ": truncated .npy header"));
+    }
+    uint32_t len;
+    std::memcpy(&len, bytes.data() + 8, 4);
+    header_size = len;
+    prefix = 12;
+  } else {
+    return absl::InvalidArgumentError(
+        absl::StrCat(source, ": unsupported .npy format version ", major, ".",
+                     static_cast<int>(static_cast<uint8_t>(bytes[7]))));
+  }
+  if (header_size > bytes.size() - prefix) {
+    return absl::DataLossError(absl::StrCat(source, ": truncated .npy header (", header_size,
+                                            " bytes declared, ", bytes.size() - prefix,
+                                            " present)"));
+  }
+  HeaderParser parser(bytes.substr(prefix, header_size), source);
+  SMD_ASSIGN_OR_RETURN(Header header, parser.Parse());
+  bool swap = false;
+  SMD_ASSIGN_OR_RETURN(NpyDtype dtype, DtypeFromDescr(header.descr, &swap, source));
+
+  NpyArray array;
+  array.dtype = dtype;
+  array.shape = header.shape;
+  const size_t item = NpyItemSize(dtype);
+  // Guard the size product: a corrupt header must not overflow into a small number.
+  uint64_t expected = item;
+  for (int64_t d : header.shape) {
+    if (d != 0 && expected > std::numeric_limits<uint64_t>::max() / static_cast<uint64_t>(d)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(source, ": shape (", absl::StrJoin(header.shape, ", "), ") overflows"));
+    }
+    expected *= static_cast<uint64_t>(d);
+  }
+  const size_t present = bytes.size() - prefix - header_size;
+  if (present != expected) {
+    return absl::DataLossError(absl::StrCat(
+        source, ": shape (", absl::StrJoin(header.shape, ", "), ") of ", header.descr,
+        " needs ", expected, " data bytes but ", present, " are present",
+        present < expected ? " (truncated)" : ""));
+  }
+  array.data.assign(bytes.data() + prefix + header_size, present);
+  if (swap) {
+    for (size_t i = 0; i < array.data.size(); i += item) {
+      std::reverse(array.data.begin() + i, array.data.begin() + i + item);
+    }
+  }
+  if (header.fortran_order) array.data = FortranToC(array.data, array.shape, item);
+  return array;
+}
+
+std::string FormatNpy(const NpyArray& array) {
+  std::string shape = "(";
+  for (size_t i = 0; i < array.shape.size(); ++i) {
+    absl::StrAppend(&shape, array.shape[i], i + 1 < array.shape.size() || i == 0 ? "," : "");
+    if (i + 1 < array.shape.size()) shape += " ";
+  }
+  shape += ")";
+  std::string dict = absl::StrCat("{'descr': '", NpyDescr(array.dtype),
+                                  "', 'fortran_order': False, 'shape': ", shape, ", }");
+  // Pad with spaces and end with '\n' so that magic + version + length + header is a
+  // multiple of 64 bytes (NumPy aligns the data for memory mapping).
+  size_t prefix = 10;
+  size_t total = prefix + dict.size() + 1;
+  if (total + (kAlignment - total % kAlignment) % kAlignment - prefix > 0xffff) prefix = 12;
+  total = prefix + dict.size() + 1;
+  dict.append((kAlignment - total % kAlignment) % kAlignment, ' ');
+  dict += '\n';
+  std::string out(kMagic, kMagicSize);
+  if (prefix == 10) {
+    out += '\x01';
+    out += '\x00';
+    const auto len = static_cast<uint16_t>(dict.size());
+    out.append(reinterpret_cast<const char*>(&len), 2);
+  } else {
+    out += '\x02';
+    out += '\x00';
+    const auto len = static_cast<uint32_t>(dict.size());
+    out.append(reinterpret_cast<const char*>(&len), 4);
+  }
+  out += dict;
+  out += array.data;
+  return out;
+}
+
+absl::StatusOr<NpzArrays> ParseNpz(absl::string_view bytes, absl::string_view source) {
+  SMD_ASSIGN_OR_RETURN(std::vector<internal::ZipEntry> entries,
+                       internal::ParseZip(bytes, source));
+  NpzArrays arrays;
+  for (internal::ZipEntry& entry : entries) {
+    std::string name = entry.name;
+    if (absl::EndsWith(name, ".npy")) name.resize(name.size() - 4);
+    SMD_ASSIGN_OR_RETURN(NpyArray array,
+                         ParseNpy(entry.data, absl::StrCat(source, ": entry '", entry.name, "'")));
+    if (!arrays.emplace(name, std::move(array)).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(source, ": array '", name, "' appears twice"));
+    }
+    entry.data.clear();
+    entry.data.shrink_to_fit();  // model files are ~100 MB: do not hold two copies
+  }
+  return arrays;
+}
+
+absl::StatusOr<NpzArrays> ReadNpz(const std::string& path) {
+  SMD_ASSIGN_OR_RETURN(std::string bytes, ReadFileToString(path));
+  return ParseNpz(bytes, path);
+}
+
+absl::StatusOr<std::string> FormatNpz(const NpzArrays& arrays, bool compress) {
+  std::vector<internal::ZipEntry> entries;
+  entries.reserve(arrays.size());
+  for (const auto& [name, array] : arrays) {
+    if (name.empty()) return absl::InvalidArgumentError("npz: an array has an empty name");
+    entries.push_back({absl::StrCat(name, ".npy"), FormatNpy(array)});
+  }
+  return internal::FormatZip(entries, compress);
+}
+
+absl::Status WriteNpz(const std::string& path, const NpzArrays& arrays, bool compress) {
+  absl::StatusOr<std::string> bytes = FormatNpz(arrays, compress);
+  if (!bytes.ok()) {
+    return absl::Status(bytes.status().code(), absl::StrCat(path, ": ", bytes.status().message()));
+  }
+  return WriteFileAtomically(path, *bytes);
+}
+
+}  // namespace smd
