@@ -1,0 +1,167 @@
+#include "core/motion/bvh.h"
+
+#include <filesystem>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/testing/shared_data.h"
+
+namespace smd {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A two-bone chain: root with 6 channels, an elbow rotating about X then Y then Z order
+// "Xrotation Zrotation Yrotation", an End Site.
+constexpr char kChain[] =
+    "HIERARCHY\n"
+    "ROOT Hips\n"
+    "{\n"
+    "  OFFSET 0 0 0\n"
+    "  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+    "  JOINT Upper Arm\n"  // names may contain spaces
+    "  {\n"
+    "    OFFSET 0 10 0\n"
+    "    CHANNELS 3 Xrotation Zrotation Yrotation\n"
+    "    End Site\n"
+    "    {\n"
+    "      OFFSET 0 5 0\n"
+    "    }\n"
+    "  }\n"
+    "}\n"
+    "MOTION\n"
+    "Frames: 3\n"
+    "Frame Time: 0.5\n"
+    "1 2 3 0 0 0 0 0 0\n"
+    "1 2 3 0 0 0 90 0 0\n"
+    "\n"
+    "1 2 3 90 0 0 0 0 0\n";
+
+TEST(Bvh, ParsesHierarchyChannelsAndFrames) {
+  absl::StatusOr<BvhMotion> m = ParseBvh(kChain, "chain.bvh");
+  ASSERT_TRUE(m.ok()) << m.status();
+  ASSERT_EQ(m->joints.size(), 3u);
+  EXPECT_EQ(m->joints[1].name, "Upper Arm");
+  EXPECT_EQ(m->joints[2].name, "Upper Arm_end");
+  EXPECT_TRUE(m->joints[2].end_site);
+  EXPECT_EQ(m->joints[1].parent, 0);
+  EXPECT_EQ(m->joints[1].first_channel, 6);
+  EXPECT_EQ(m->num_frames(), 3);
+  EXPECT_DOUBLE_EQ(m->fps(), 2.0);
+  EXPECT_EQ(m->FindJoint("Hips"), 0);
+  EXPECT_EQ(m->FindJoint("nope"), -1);
+}
+
+TEST(Bvh, ForwardKinematicsFollowsChannelOrder) {
+  absl::StatusOr<BvhMotion> m = ParseBvh(kChain, "chain.bvh");
+  ASSERT_TRUE(m.ok());
+  // Frame 0: rest. Root at (1,2,3), elbow 10 up, tip 15 up.
+  std::vector<Eigen::Vector3d> p = BvhGlobalPositions(*m, 0);
+  EXPECT_LT((p[2] - Eigen::Vector3d(1, 17, 3)).norm(), 1e-9);
+  // Frame 1: elbow rotates +90 degrees about X: the tip (0,5,0) goes to (0,0,5).
+  p = BvhGlobalPositions(*m, 1);
+  EXPECT_LT((p[1] - Eigen::Vector3d(1, 12, 3)).norm(), 1e-9);
+  EXPECT_LT((p[2] - Eigen::Vector3d(1, 12, 8)).norm(), 1e-9);
+  // Frame 2: root rotates +90 about Z: up (0,1,0) becomes (-1,0,0).
+  p = BvhGlobalPositions(*m, 2);
+  EXPECT_LT((p[2] - Eigen::Vector3d(1 - 15, 2, 3)).norm(), 1e-9);
+}
+
+TEST(Bvh, ResamplingKeepsDurationAndInterpolatesRotations) {
+  absl::StatusOr<BvhMotion> m = ParseBvh(kChain, "chain.bvh");
+  ASSERT_TRUE(m.ok());
+  const BvhMotion fine = ResampleBvh(*m, /*fps=*/4.0);
+  EXPECT_EQ(fine.num_frames(), 5);  // 1 s at 4 fps, both ends included
+  // Original frames are reproduced exactly at their own times.
+  for (int f : {0, 2, 4}) {
+    const auto a = BvhGlobalPositions(fine, f);
+    const auto b = BvhGlobalPositions(*m, f / 2);
+    for (size_t j = 0; j < a.size(); ++j) EXPECT_LT((a[j] - b[j]).norm(), 1e-9);
+  }
+  // Halfway through the elbow's 90-degree turn: 45 degrees.
+  const auto half = BvhGlobalPositions(fine, 1);
+  EXPECT_LT((half[2] - Eigen::Vector3d(1, 12 + 5 * M_SQRT1_2, 3 + 5 * M_SQRT1_2)).norm(), 1e-9);
+  const BvhMotion dropped = DropFirstFrames(*m, 1);
+  EXPECT_EQ(dropped.num_frames(), 2);
+  EXPECT_EQ(dropped.values.row(0), m->values.row(1));
+}
+
+struct BadBvh {
+  const char* name;
+  std::string text;
+  const char* message;
+};
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  s.replace(s.find(from), from.size(), to);
+  return s;
+}
+
+class BvhBadInput : public ::testing::TestWithParam<BadBvh> {};
+
+TEST_P(BvhBadInput, FailsNamingFileLineAndProblem) {
+  absl::StatusOr<BvhMotion> m = ParseBvh(GetParam().text, "bad.bvh");
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(m.status().message()), HasSubstr(GetParam().message));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BvhBadInput,
+    ::testing::Values(
+        BadBvh{"bad_channel", Replace(kChain, "Zrotation Yrotation\n    End", "Zrotation Wrotation\n    End"),
+               "bad.bvh:9: unknown channel 'Wrotation'"},
+        BadBvh{"bad_offset", Replace(kChain, "OFFSET 0 10 0", "OFFSET 0 ten 0"),
+               "bad.bvh:8: malformed OFFSET value 'ten'"},
+        BadBvh{"short_frame", Replace(kChain, "1 2 3 0 0 0 90 0 0", "1 2 3 0 0 0 90 0"),
+               "bad.bvh:20: frame 1 has 8 values, the hierarchy has 9 channels"},
+        BadBvh{"bad_value", Replace(kChain, "1 2 3 0 0 0 90 0 0", "1 2 3 0 0 0 9x 0 0"),
+               "bad.bvh:20: malformed value '9x'"},
+        BadBvh{"nan_value", Replace(kChain, "1 2 3 0 0 0 90 0 0", "1 2 3 0 0 0 nan 0 0"),
+               "bad.bvh:20: value is not finite"},
+        BadBvh{"frame_count", Replace(kChain, "Frames: 3", "Frames: 4"),
+               "bad.bvh: 'Frames: 4' but the file has 3 frame lines"},
+        BadBvh{"too_many_frames", Replace(kChain, "Frames: 3", "Frames: 2"),
+               "bad.bvh:22: more frame lines than 'Frames: 2'"},
+        BadBvh{"unknown_keyword", Replace(kChain, "    End Site\n", "    Bogus\n"),
+               "bad.bvh:10: unexpected 'Bogus' in joint 'Upper Arm'"},
+        BadBvh{"unbalanced", std::string(kChain).substr(0, 120), "unexpected end of file"},
+        BadBvh{"frame_time", Replace(kChain, "Frame Time: 0.5", "Frame Time: 0"),
+               "bad.bvh: frame time must be positive"},
+        BadBvh{"not_bvh", "hello", "bad.bvh:1: expected 'HIERARCHY', found 'hello'"}),
+    [](const ::testing::TestParamInfo<BadBvh>& info) { return std::string(info.param.name); });
+
+// All but one clip use the Daz/Poser skeleton at 120 fps with a T-pose first frame;
+// 16_01 is a 30 fps conversion with CMU's own ASF skeleton (lhipjoint, lfemur, ...).
+TEST(Bvh, EveryCmuClipParsesWithAStandingHip) {
+  SMD_SHARED_FILE_OR_SKIP(tsv, "cmu-mocap/descriptions.tsv");
+  const std::string dir = std::filesystem::path(tsv).parent_path().string() + "/bvh";
+  int clips = 0, asf_skeleton_clips = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".bvh") continue;
+    absl::StatusOr<BvhMotion> m = ReadBvh(entry.path().string());
+    ASSERT_TRUE(m.ok()) << m.status();
+    EXPECT_GT(m->num_frames(), 10) << entry.path();
+    ASSERT_GE(m->FindJoint("hip"), 0) << entry.path();
+    if (m->FindJoint("abdomen") < 0) {
+      EXPECT_EQ(entry.path().filename(), "16_01.bvh");
+      EXPECT_NEAR(m->fps(), 30.0, 0.01);
+      ++asf_skeleton_clips;
+      ++clips;
+      continue;
+    }
+    EXPECT_NEAR(m->fps(), 120.0, 0.01) << entry.path();
+    // Frame 0 is the T-pose the conversion adds: hip about 85 cm above the feet.
+    const std::vector<Eigen::Vector3d> p = BvhGlobalPositions(*m, 0);
+    double lowest = 1e9;
+    for (const auto& q : p) lowest = std::min(lowest, q.y());
+    EXPECT_NEAR(p[m->FindJoint("hip")].y() - lowest, 85.0, 15.0) << entry.path();
+    ++clips;
+  }
+  EXPECT_EQ(clips, 52);
+  EXPECT_EQ(asf_skeleton_clips, 1);
+}
+
+}  // namespace
+}  // namespace smd
