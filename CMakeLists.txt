@@ -11,6 +11,12 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# LibTorch headers make every translation unit slow to compile: reuse objects across
+# build directories and clean rebuilds when ccache is installed.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
 
 option(SMD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SMD_BUILD_BENCH "Build the Google Benchmark programs" ON)

@@ -5,7 +5,7 @@
 #   sudo scripts/install-deps.sh        (or as root)
 #
 # Why each group is here:
-#   toolchain      - compiler, CMake >= 3.25, Ninja
+#   toolchain      - compiler, CMake >= 3.25, Ninja, ccache (rebuilds across build dirs)
 #   libtorch-dev   - the model runtime (LibTorch 1.13, CPU build)
 #   openblas       - libopenblas0-pthread replaces reference BLAS for LibTorch and Eigen;
 #                    without it a 1024^3 sgemm runs ~35x slower (4.3 vs 160 GFLOP/s here)
@@ -16,7 +16,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git ca-certificates
+  build-essential cmake ninja-build pkg-config git ca-certificates ccache
   libtorch-dev
   libopenblas0-pthread libopenblas-dev
   libeigen3-dev libspectra-dev liblapacke-dev
