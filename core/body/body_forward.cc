@@ -1,5 +1,6 @@
 #include "core/body/body_forward.h"
 
+#include <cstring>
 #include <string>
 
 #include <torch/torch.h>
@@ -216,6 +217,41 @@ absl::StatusOr<BodyForwardOutput> BodyModelTensors::Forward(const at::Tensor& sh
     out.vertices = vertices;
     out.joints = joints;
   }));
+  return out;
+}
+
+absl::StatusOr<Vertices> PoseVertices(const BodyModelTensors& body, const Eigen::VectorXf& shape,
+                                      const BodyPose& pose) {
+  if (body.dtype() != torch::kFloat32) {
+    return absl::InvalidArgumentError("pose vertices: the body tensors must be float32");
+  }
+  if (pose.rotations.rows() != body.num_joints()) {
+    return absl::InvalidArgumentError(absl::StrCat("pose vertices: pose has ",
+                                                   pose.rotations.rows(), " joints, the body ",
+                                                   body.num_joints()));
+  }
+  Vertices out;
+  absl::Status status = absl::OkStatus();
+  SMD_RETURN_IF_ERROR(TorchCall("pose vertices", [&] {
+    torch::NoGradGuard no_grad;
+    const auto options = torch::TensorOptions().dtype(torch::kFloat32).device(body.device());
+    const auto from_cpu = [&](const float* data, std::vector<int64_t> sizes) {
+      return torch::from_blob(const_cast<float*>(data), sizes, torch::kFloat32).to(options);
+    };
+    at::Tensor beta;
+    if (shape.size() > 0) beta = from_cpu(shape.data(), {1, shape.size()});
+    const at::Tensor rotations = from_cpu(pose.rotations.data(), {1, body.num_joints(), 3});
+    const at::Tensor translation = from_cpu(pose.translation.data(), {1, 3});
+    absl::StatusOr<BodyForwardOutput> result = body.Forward(beta, rotations, translation);
+    if (!result.ok()) {
+      status = result.status();
+      return;
+    }
+    const at::Tensor vertices = result->vertices[0].to(torch::kCPU).contiguous();
+    out.resize(body.num_vertices(), 3);
+    std::memcpy(out.data(), vertices.data_ptr<float>(), sizeof(float) * out.size());
+  }));
+  SMD_RETURN_IF_ERROR(status);
   return out;
 }
 

@@ -25,6 +25,8 @@
 
 #include "absl/status/statusor.h"
 #include "core/body/body_model.h"
+#include "core/body/poses.h"
+#include "core/geometry/mesh.h"
 
 namespace smd {
 
@@ -92,6 +94,13 @@ class BodyModelTensors {
   at::Tensor joint_template_;   // [J, 3]
   at::Tensor joint_shapedirs_;  // [J, 3, S]
 };
+
+// One body on the CPU side, Eigen in and out (tools and tests): the posed vertices [N, 3]
+// for `shape` ([S'] with S' <= S; empty for the mean shape) and `pose` ([J, 3] plus a
+// translation). Runs under NoGradGuard. INVALID_ARGUMENT as Forward, or if `body` is not
+// float32.
+absl::StatusOr<Vertices> PoseVertices(const BodyModelTensors& body, const Eigen::VectorXf& shape,
+                                      const BodyPose& pose);
 
 // Rotation matrices of axis-angle vectors (Rodrigues' formula), finite and differentiable
 // everywhere including the zero vector, where it switches to a Taylor expansion.
