@@ -167,8 +167,9 @@ TEST(ProceduralBody, SkinningWeightsAreSmoothPartitionsOfUnity) {
     }
   }
   // Locality: a vertex never follows a bone far from it. Bone j runs from joint j to
-  // each of its children (leaves: the joint itself); 20 cm covers the flesh around any
-  // bone (the torso's half-depth and the skull's radius are ~12 cm).
+  // each of its children (leaves: the joint itself); 25 cm covers the flesh around any
+  // bone (the chest's half-width is 17 cm, and spine weights spread a few cm past
+  // their slice of the trunk).
   const Eigen::MatrixXf joints = Eigen::MatrixXf(body.j_regressor) * body.v_template;
   auto segment_distance = [](const Eigen::Vector3f& p, const Eigen::Vector3f& a,
                              const Eigen::Vector3f& b) {
@@ -185,7 +186,7 @@ TEST(ProceduralBody, SkinningWeightsAreSmoothPartitionsOfUnity) {
       for (int c = 0; c < 24; ++c) {
         if (body.parents[c] == j) d = std::min(d, segment_distance(p, a, joints.row(c).transpose()));
       }
-      EXPECT_LT(d, 0.20f) << "vertex " << v << " follows " << body.joint_names[j];
+      EXPECT_LT(d, 0.25f) << "vertex " << v << " follows " << body.joint_names[j];
     }
   }
   const int left_wrist = 20, left_hip = 1;
@@ -275,7 +276,7 @@ TEST(ProceduralBody, ShapeDirectionsAreSymmetricAndNonTrivial) {
 
 TEST(ProceduralBody, ShapedBodiesKeepTheirProportionsAtTheRangeEnds) {
   // Every component's extremes stay a plausible human: stature within 1.40-2.10 m,
-  // feet on the ground, no vertex moved more than 30 cm.
+  // feet on the ground, no vertex moved more than 40 cm (the crown at 2.05 m).
   const BodyModel& body = Body();
   for (int c = 0; c < body.num_shape_components(); ++c) {
     const ShapeComponent& sc = body.shape_components[c];
@@ -284,7 +285,7 @@ TEST(ProceduralBody, ShapedBodiesKeepTheirProportionsAtTheRangeEnds) {
       EXPECT_GT(Stature(v), 1.40) << sc.name << "=" << value;
       EXPECT_LT(Stature(v), 2.10) << sc.name << "=" << value;
       EXPECT_NEAR(v.col(1).minCoeff(), 0.0f, 0.01f) << sc.name << "=" << value;
-      EXPECT_LT((v - body.v_template).rowwise().norm().maxCoeff(), 0.30f) << sc.name;
+      EXPECT_LT((v - body.v_template).rowwise().norm().maxCoeff(), 0.40f) << sc.name;
     }
   }
 }

@@ -174,7 +174,7 @@ BodySdf::BodySdf() {
   // and buttocks. The pairs' both halves live in the torso group.
   Group torso;
   torso.members.push_back({Add(ellipsoid(kSpine1, {0, 1.05, 0.035}, {0.12, 0.11, 0.07})), 0.04});
-  AddLeftRight(ellipsoid(kSpine3, {0.070, 1.30, 0.068}, {0.080, 0.065, 0.060}), kSpine3, &torso,
+  AddLeftRight(ellipsoid(kSpine3, {0.070, 1.305, 0.060}, {0.080, 0.060, 0.060}), kSpine3, &torso,
                &torso, 0.03);
   AddLeftRight(ellipsoid(kPelvis, {0.068, 0.87, -0.055}, {0.085, 0.10, 0.075}), kPelvis, &torso,
                &torso, 0.04);
@@ -186,14 +186,14 @@ BodySdf::BodySdf() {
   leg_l.flat_sole = leg_r.flat_sole = true;
   AddLeftRight(cone(kLeftHip, {0.090, 0.90, -0.005}, 0.078, {0.100, 0.49, 0.0}, 0.052),
                kRightHip, &leg_l, &leg_r, 0.0);
-  AddLeftRight(ellipsoid(kLeftHip, {0.095, 0.70, 0.012}, {0.068, 0.16, 0.068}), kRightHip,
-               &leg_l, &leg_r, 0.03);
+  AddLeftRight(ellipsoid(kLeftHip, {0.095, 0.69, 0.012}, {0.068, 0.19, 0.068}), kRightHip,
+               &leg_l, &leg_r, 0.04);
   AddLeftRight(ellipsoid(kLeftKnee, {0.100, 0.49, 0.040}, {0.036, 0.040, 0.022}), kRightKnee,
                &leg_l, &leg_r, 0.02);
   AddLeftRight(cone(kLeftKnee, {0.100, 0.49, 0.0}, 0.050, {0.110, 0.09, -0.028}, 0.033),
                kRightKnee, &leg_l, &leg_r, 0.03);
-  AddLeftRight(ellipsoid(kLeftKnee, {0.102, 0.36, -0.032}, {0.050, 0.11, 0.050}), kRightKnee,
-               &leg_l, &leg_r, 0.03);
+  AddLeftRight(ellipsoid(kLeftKnee, {0.102, 0.36, -0.032}, {0.050, 0.12, 0.050}), kRightKnee,
+               &leg_l, &leg_r, 0.04);
   AddLeftRight(ellipsoid(kLeftAnkle, {0.110, 0.085, -0.028}, {0.040, 0.035, 0.040}), kRightAnkle,
                &leg_l, &leg_r, 0.02);
   AddLeftRight(ellipsoid(kLeftAnkle, {0.110, 0.045, -0.045}, {0.036, 0.045, 0.045}), kRightAnkle,
@@ -216,13 +216,13 @@ BodySdf::BodySdf() {
   arm_l.blend = arm_r.blend = 0.03;
   AddLeftRight(ellipsoid(kLeftShoulder, {0.190, 1.405, -0.020}, {0.065, 0.058, 0.058}),
                kRightShoulder, &arm_l, &arm_r, 0.0);
-  AddLeftRight(cone(kLeftShoulder, {0.170, 1.40, -0.020}, 0.047, {0.450, 1.40, -0.025}, 0.036),
+  AddLeftRight(cone(kLeftShoulder, {0.170, 1.40, -0.020}, 0.050, {0.450, 1.40, -0.025}, 0.039),
                kRightShoulder, &arm_l, &arm_r, 0.03);
-  AddLeftRight(ellipsoid(kLeftShoulder, {0.310, 1.395, -0.020}, {0.110, 0.045, 0.046}),
+  AddLeftRight(ellipsoid(kLeftShoulder, {0.310, 1.395, -0.020}, {0.110, 0.049, 0.050}),
                kRightShoulder, &arm_l, &arm_r, 0.03);
-  AddLeftRight(cone(kLeftElbow, {0.450, 1.40, -0.025}, 0.036, {0.700, 1.40, -0.020}, 0.025),
+  AddLeftRight(cone(kLeftElbow, {0.450, 1.40, -0.025}, 0.039, {0.700, 1.40, -0.020}, 0.027),
                kRightElbow, &arm_l, &arm_r, 0.03);
-  AddLeftRight(ellipsoid(kLeftElbow, {0.530, 1.40, -0.022}, {0.100, 0.036, 0.042}), kRightElbow,
+  AddLeftRight(ellipsoid(kLeftElbow, {0.530, 1.40, -0.022}, {0.100, 0.040, 0.045}), kRightElbow,
                &arm_l, &arm_r, 0.03);
   // Mitten hand, palm down: palm, a thumb pointing forward, and the fingers as one block.
   AddLeftRight(box(kLeftWrist, {0.752, 1.40, -0.020}, {0.052, 0.016, 0.042}, 0.014), kRightWrist,
@@ -243,7 +243,7 @@ BodySdf::BodySdf() {
   head.blend = 0.025;
   head.members.push_back({Add(ellipsoid(kHead, {0, 1.585, 0.012}, {0.077, 0.115, 0.096})), 0});
   head.members.push_back({Add(ellipsoid(kHead, {0, 1.515, 0.040}, {0.056, 0.050, 0.055})), 0.03});
-  head.members.push_back({Add(ellipsoid(kHead, {0, 1.575, 0.105}, {0.013, 0.022, 0.018})), 0.008});
+  head.members.push_back({Add(ellipsoid(kHead, {0, 1.572, 0.098}, {0.016, 0.026, 0.022})), 0.02});
   AddLeftRight(ellipsoid(kHead, {0.077, 1.580, 0.0}, {0.012, 0.030, 0.020}), kHead, &head, &head,
                0.008);
   FinishGroup(&head);

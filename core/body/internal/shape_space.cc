@@ -92,7 +92,7 @@ std::vector<Spec> Components(const std::vector<Vector3d>& joints) {
               -2.0f, 3.0f);
   for (int j : kTorso) b.Across(&s, j, 0.085);
   b.Across(&s, kLeftHip, 0.10);
-  b.Across(&s, kLeftKnee, 0.07);
+  b.Across(&s, kLeftKnee, 0.085);  // close to the thigh's, so the knee shows no band
   b.Across(&s, kLeftAnkle, 0.02);
   b.Across(&s, kLeftCollar, 0.06);
   for (int j : kArm) b.Across(&s, j, 0.09);

@@ -134,8 +134,11 @@ absl::StatusOr<SurfaceNetsMesh> SymmetricSurfaceNets(
     const double d13 = (out.positions[q[1]] - out.positions[q[3]]).squaredNorm();
     bool split02 = d02 < d13;
     if (d02 == d13) {
-      const auto k02 = std::minmax(fold_key(q[0]), fold_key(q[2]));
-      const auto k13 = std::minmax(fold_key(q[1]), fold_key(q[3]));
+      // By value: std::minmax of temporaries would return dangling references.
+      const int64_t a0 = fold_key(q[0]), a2 = fold_key(q[2]);
+      const int64_t b1 = fold_key(q[1]), b3 = fold_key(q[3]);
+      const std::pair<int64_t, int64_t> k02(std::min(a0, a2), std::max(a0, a2));
+      const std::pair<int64_t, int64_t> k13(std::min(b1, b3), std::max(b1, b3));
       split02 = k02 < k13;
     }
     if (split02) {
