@@ -243,6 +243,26 @@ TEST(AxisAngleToMatrix, IsARotation) {
   EXPECT_FALSE(AxisAngleToMatrix(torch::zeros({4, 2})).ok());
 }
 
+TEST(PoseVertices, MatchesForward) {
+  const BodyModelTensors tensors = MakeTensors(MakeSyntheticBody());
+  BodyPose pose = TPose(/*num_joints=*/5);
+  pose.rotations(2, 1) = 0.4f;
+  pose.rotations(4, 0) = -0.3f;
+  pose.translation = Eigen::Vector3f(0.1f, 0.2f, 0.3f);
+  const Eigen::VectorXf beta = Eigen::Vector2f(0.5f, -1.0f);
+  absl::StatusOr<Vertices> vertices = PoseVertices(tensors, beta, pose);
+  ASSERT_TRUE(vertices.ok()) << vertices.status();
+  const at::Tensor expected =
+      RunForward(tensors, torch::tensor({{0.5f, -1.0f}}),
+                 torch::from_blob(pose.rotations.data(), {1, 5, 3}, torch::kFloat32),
+                 torch::tensor({{0.1f, 0.2f, 0.3f}}))
+          .vertices[0];
+  const at::Tensor got =
+      torch::from_blob(vertices->data(), {tensors.num_vertices(), 3}, torch::kFloat32);
+  EXPECT_TRUE(torch::equal(got, expected));
+  EXPECT_FALSE(PoseVertices(tensors, beta, TPose(/*num_joints=*/24)).ok());
+}
+
 // Labelled GPU: skipped where no CUDA device is present.
 TEST(BodyForwardGpu, CudaMatchesCpu) {
   if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";

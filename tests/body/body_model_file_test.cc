@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/body/procedural_body.h"
 #include "core/util/checksum.h"
 #include "core/util/file_util.h"
 #include "tests/testing/synthetic_body.h"
@@ -158,6 +159,20 @@ TEST(BodyModelFile, HashIsStableAndContentSensitive) {
   changed = body;
   changed.id = "other";
   EXPECT_NE(hash, BodyModelHash(changed));
+}
+
+TEST(BodyModelFile, ProceduralBodyRoundTrips) {
+  absl::StatusOr<BodyModel> body = BuildProceduralBody();
+  ASSERT_TRUE(body.ok()) << body.status();
+  const std::string bytes = EncodeBodyModel(*body);
+  absl::StatusOr<BodyModel> decoded = DecodeBodyModel(bytes, "procedural.smdbody");
+  ASSERT_TRUE(decoded.ok()) << decoded.status();
+  ExpectSameBody(*body, *decoded);
+  EXPECT_EQ(EncodeBodyModel(*decoded), bytes);
+  // Deterministic construction: a second build has the same body-model id hash.
+  absl::StatusOr<BodyModel> again = BuildProceduralBody();
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(BodyModelHash(*again), BodyModelHash(*body));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/body/procedural_body.h"
 #include "tests/testing/synthetic_body.h"
 
 namespace smd {
@@ -140,6 +141,12 @@ TEST(ValidateBodyModel, RejectsBadShapeComponents) {
   body = MakeSyntheticBody();
   body.shape_components[2].min_value = 3.0f;
   ExpectInvalid(body, "shape_components[2] ('c2') has range [3, 2]");
+}
+
+TEST(ValidateBodyModel, AcceptsProceduralBody) {
+  absl::StatusOr<BodyModel> body = BuildProceduralBody();
+  ASSERT_TRUE(body.ok()) << body.status();
+  EXPECT_TRUE(ValidateBodyModel(*body).ok()) << ValidateBodyModel(*body);
 }
 
 }  // namespace
