@@ -1,6 +1,7 @@
 add_executable(smd
   smd/main.cc
   smd/basis_command.cc
+  smd/data_command.cc
   smd/body_command.cc
 )
 target_link_libraries(smd PRIVATE smd_core CLI11::CLI11)

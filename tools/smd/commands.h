@@ -14,6 +14,7 @@ namespace smd::tools {
 std::string DefaultCacheDirectory();
 
 void AddBasisCommand(CLI::App& app, int* exit_code);
+void AddDataCommand(CLI::App& app, int* exit_code);
 void AddBodyCommand(CLI::App& app, int* exit_code);
 
 }  // namespace smd::tools

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   int exit_code = 0;
   smd::tools::AddBasisCommand(app, &exit_code);
+  smd::tools::AddDataCommand(app, &exit_code);
   smd::tools::AddBodyCommand(app, &exit_code);
   app.parse_complete_callback([&] {
     spdlog::set_level(spdlog::level::from_str(log_level));
