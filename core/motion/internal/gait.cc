@@ -1,0 +1,231 @@
+// Walking and running: footstep planning on a ground path, planted stance feet with heel
+// rise about the ball of the foot, swing arcs, and the pelvis height limited by leg reach.
+#include <algorithm>
+#include <cmath>
+
+#include "core/motion/internal/curves.h"
+#include "core/motion/internal/ground_path.h"
+#include "core/motion/internal/pose_track.h"
+#include "core/motion/internal/stance.h"
+#include "core/motion/internal/two_bone_ik.h"
+
+namespace smd {
+namespace motion_internal {
+namespace {
+
+struct GaitParams {
+  float top_speed;    // m/s
+  float step_length;  // m, one step (half a cycle)
+  float cycle_hz;     // gait cycles per second (two steps)
+  float duty;         // fraction of a cycle each foot is in stance
+  float lift;         // m, swing apex of the ankle above its straight path
+  float heel_rise;    // rad, foot pitch about the ball at toe-off
+  float toe_up;       // rad, toes raised before heel strike
+  float track_half_width;  // m, lateral offset of each footprint from the path
+  float crouch;       // m, mean pelvis lowering from standing
+  float bob;          // m, vertical pelvis oscillation (two per cycle)
+  float sway;         // m, lateral pelvis sway towards the stance foot
+  float lean;         // rad, forward pitch of the pelvis
+  float arm_swing;    // rad, shoulder swing amplitude
+  float elbow;        // rad, mean elbow flexion
+  float pelvis_yaw;   // rad, pelvis rotation amplitude
+  bool run;
+};
+
+GaitParams MakeParams(const Subject& s, const MotionVariation& v, bool run) {
+  GaitParams p;
+  p.run = run;
+  const float l = s.leg_length;
+  const float scale = l / kReferenceLegLength;
+  // Equal Froude number v^2 / (g l) means dynamically similar gaits: speed grows with
+  // sqrt(leg length). Heavier-than-size bodies choose lower Froude numbers.
+  float froude = (run ? 1.0f : 0.22f) * v.speed * s.mass_factor * s.mass_factor;
+  froude = std::clamp(froude, run ? 0.4f : 0.05f, run ? 2.2f : 0.42f);
+  p.top_speed = std::sqrt(froude * kGravity * l);
+  // Step length relative to leg length grows with speed (slower cadence growth):
+  // walking 0.78 l at Fr 0.25, running 1.1 l at Fr 1.
+  p.step_length = run ? l * 1.1f * std::pow(froude, 0.45f) : l * 1.18f * std::pow(froude, 0.3f);
+  p.cycle_hz = p.top_speed / (2 * p.step_length);
+  p.duty = run ? std::clamp(0.38f - 0.05f * (froude - 1.0f), 0.3f, 0.42f)
+               : std::clamp(0.64f - 0.15f * (froude - 0.22f), 0.58f, 0.68f);
+  const float amp = v.amplitude;
+  p.lift = (run ? 0.16f : 0.085f) * scale * (0.8f + 0.2f * amp);
+  p.heel_rise = run ? 0.55f : 0.45f;
+  p.toe_up = run ? 0.1f : 0.2f;
+  p.track_half_width = s.hip_half_width * (run ? 0.55f : 0.85f);
+  p.crouch = (run ? 0.035f : 0.008f) * scale;
+  p.bob = (run ? 0.03f : 0.012f) * scale * amp;
+  p.sway = (run ? 0.008f : 0.02f) * scale;
+  p.lean = run ? 0.12f + 0.04f * (froude - 1.0f) : 0.03f;
+  p.arm_swing = (run ? 0.55f : 0.3f) * amp * std::min(1.0f, std::sqrt(froude / (run ? 1.0f : 0.22f)));
+  p.elbow = run ? 1.4f : 0.3f;
+  p.pelvis_yaw = (run ? 0.1f : 0.08f) * amp;
+  return p;
+}
+
+struct Footprint {
+  Eigen::Vector3f ankle;  // world ankle position with the foot flat on the ground
+  float yaw;
+};
+
+struct FootTarget {
+  Eigen::Vector3f ankle;
+  Eigen::Quaternionf rotation;
+  float toe_bend;  // rad, foot joint (toes) local +X rotation
+  bool stance;
+  float relax;     // 0 in stance, up to 1 mid-swing: how much leg reach may be ignored
+};
+
+class GaitPlanner {
+ public:
+  GaitPlanner(const Subject& s, const GaitParams& p, const GroundPath& path, float phase0)
+      : s_(s), p_(p), path_(path), phase0_(phase0) {}
+
+  // Gait phase of foot k (0 left, 1 right; the right foot half a cycle later).
+  float FootPhase(int k, float t) const { return p_.cycle_hz * t + phase0_ - 0.5f * k; }
+
+  Footprint Print(int k, int n) const {
+    const float t = (n + 0.5f * p_.duty + 0.5f * k - phase0_) / p_.cycle_hz;
+    const float yaw = path_.Heading(t);
+    const Eigen::Vector3f left(std::cos(yaw), 0.0f, -std::sin(yaw));  // +X rotated by yaw
+    const float side = k == 0 ? 1.0f : -1.0f;
+    const float toe_out = p_.run ? 0.0f : 0.06f;
+    Footprint f;
+    f.ankle = path_.Position(t) + side * p_.track_half_width * left +
+              Eigen::Vector3f(0, s_.ankle_height, 0);
+    f.yaw = yaw + side * toe_out;
+    return f;
+  }
+
+  // How far the step after stance n goes, relative to the nominal step: small steps
+  // (starting, stopping) lift the foot and roll over the toes less.
+  float StepRatio(int k, int n) const {
+    const float d = (Print(k, n + 1).ankle - Print(k, n).ankle).norm();
+    return std::clamp(d / (2 * p_.step_length), 0.0f, 1.0f);
+  }
+
+  // The foot flat at `print` rotated by `pitch` about the ball of the foot (on the ground).
+  void RollAboutBall(int k, const Footprint& print, float pitch, Eigen::Vector3f* ankle,
+                     Eigen::Quaternionf* rotation) const {
+    const int ankle_joint = kLAnkle + k, ball_joint = kLFoot + k;
+    const Eigen::Quaternionf yaw = RotY(print.yaw);
+    Eigen::Vector3f pivot = print.ankle + yaw * (s_.rest[ball_joint] - s_.rest[ankle_joint]);
+    pivot.y() = 0.0f;
+    *rotation = yaw * RotX(pitch);
+    *ankle = pivot + (*rotation * yaw.conjugate()) * (print.ankle - pivot);
+  }
+
+  FootTarget Evaluate(int k, float t) const {
+    const float phase = FootPhase(k, t);
+    const int n = static_cast<int>(std::floor(phase));
+    const float u = phase - n;
+    const Footprint here = Print(k, n);
+    const float ratio = StepRatio(k, n);
+    const float rise = p_.heel_rise * ratio;
+    FootTarget out;
+    if (u < p_.duty) {
+      const float pitch = rise * SmootherStep(0.5f * p_.duty, p_.duty, u);
+      RollAboutBall(k, here, pitch, &out.ankle, &out.rotation);
+      out.toe_bend = -0.8f * pitch;
+      out.stance = true;
+      out.relax = 0.0f;
+      return out;
+    }
+    const float sw = (u - p_.duty) / (1.0f - p_.duty);
+    const Footprint next = Print(k, n + 1);
+    Eigen::Vector3f start;
+    Eigen::Quaternionf unused;
+    RollAboutBall(k, here, rise, &start, &unused);
+    // The foot leaves the ground before it travels and stops travelling before it lands,
+    // so no vertex near the ground moves horizontally (the skating metric's contact band).
+    const float a = SmootherStep(0.15f, 0.85f, sw);
+    out.ankle = (1 - a) * start + a * next.ankle;
+    out.ankle.y() += p_.lift * ratio * LiftProfile(sw);
+    const float pitch = rise * (1.0f - SmootherStep(0.0f, 0.45f, sw)) -
+                        p_.toe_up * ratio * Window(0.35f, 1.0f, 0.3f, sw);
+    out.rotation = RotY((1 - a) * here.yaw + a * next.yaw) * RotX(pitch);
+    out.toe_bend = -0.8f * rise * (1.0f - SmootherStep(0.0f, 0.3f, sw));
+    out.stance = false;
+    out.relax = LiftProfile(sw);
+    return out;
+  }
+
+ private:
+  const Subject& s_;
+  const GaitParams& p_;
+  const GroundPath& path_;
+  float phase0_;
+};
+
+}  // namespace
+
+PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
+  const Subject& s = *in.subject;
+  const MotionVariation& v = in.variation;
+  const GaitParams p = MakeParams(s, v, run);
+  const GroundPath path(v, in.duration(), p.top_speed, run ? 1.2f : 1.0f);
+  const GaitPlanner planner(s, p, path, v.phase);
+  const FramePose standing = StandingPose(s);
+  const float stand_height = standing.pelvis.y();
+
+  PoseTrack track;
+  track.frames.resize(in.frames);
+  track.grounded.resize(in.frames);
+  for (int f = 0; f < in.frames; ++f) {
+    const float t = in.time(f);
+    const float ratio = path.SpeedRatio(t);
+    const float phase = planner.FootPhase(0, t);
+    const float cycle = 2 * kPi * phase;
+    const float mid = 2 * kPi * (phase - 0.5f * p.duty);  // 0 at left mid-stance
+    const float heading = path.Heading(t);
+    FramePose pose = standing;
+
+    // Root: heading, pelvis rotation against the swinging leg, forward lean.
+    const float yaw_osc = -p.pelvis_yaw * ratio * std::cos(cycle);
+    pose.local[kPelvis] = RotY(heading + yaw_osc) * RotX(p.lean * ratio);
+    const Eigen::Vector3f left(std::cos(heading), 0.0f, -std::sin(heading));
+    Eigen::Vector3f pelvis = path.Position(t) + p.sway * ratio * std::cos(mid) * left;
+
+    FootTarget feet[2] = {planner.Evaluate(0, t), planner.Evaluate(1, t)};
+    // Vertical: walking vaults over the stance leg (highest at mid-stance), running
+    // compresses it (lowest at mid-stance); then no higher than both legs can reach.
+    const float bob_sign = run ? -1.0f : 1.0f;
+    float candidates[3];
+    candidates[0] = stand_height - p.crouch * ratio +
+                    bob_sign * p.bob * ratio * std::cos(2 * mid) - 0.005f;
+    for (int k = 0; k < 2; ++k) {
+      candidates[1 + k] = ReachableHeight(s, kLHip + k, pelvis, pose.local[kPelvis],
+                                          feet[k].ankle, 0.97f) +
+                          0.5f * feet[k].relax;
+    }
+    pelvis.y() = SmoothMin(candidates, 3, 0.01f);
+    pose.pelvis = pelvis;
+
+    for (int k = 0; k < 2; ++k) {
+      SolveLegIk(s, kLHip + k, feet[k].ankle, feet[k].rotation,
+                 HeadingDirection(heading), &pose);
+      pose.local[kLFoot + k] = RotX(feet[k].toe_bend);
+    }
+    track.grounded[f] = (feet[0].stance || feet[1].stance) ? 1 : 0;
+
+    // Trunk: counter-rotation of the chest, a little extra lean when running, head level.
+    pose.local[kSpine1] = RotY(-0.4f * yaw_osc);
+    pose.local[kSpine3] = RotY(-0.8f * yaw_osc) * RotX(run ? 0.05f * ratio : 0.0f);
+    pose.local[kNeck] = RotX(-0.6f * p.lean * ratio);
+    // Arms swing against the legs: the left arm is back when the left foot strikes.
+    for (int k = 0; k < 2; ++k) {
+      const float side = k == 0 ? 1.0f : -1.0f;
+      const float forward = -p.arm_swing * ratio * std::cos(cycle - kPi * k);
+      const float abduct = run ? 1.3f : 1.25f;
+      pose.local[kLShoulder + k] = RotX(-forward) * RotZ(-side * abduct);
+      const float elbow = 0.15f + (p.elbow - 0.15f) * (run ? std::max(ratio, 0.3f) : 1.0f) +
+                          0.25f * std::max(forward, 0.0f);
+      pose.local[kLElbow + k] = RotY(-side * elbow);
+    }
+    track.frames[f] = pose;
+  }
+  return track;
+}
+
+}  // namespace motion_internal
+}  // namespace smd

@@ -1,0 +1,303 @@
+// Tests of the procedural motion library on smd's procedural body: every action validates,
+// is deterministic, keeps to its joint limits and is smooth; walks and runs keep their
+// feet planted and on the ground (physical metrics); body shape conditions the motion.
+#include "core/motion/procedural_motion.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <Eigen/Geometry>
+#include <c10/core/Device.h>
+#include <gtest/gtest.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/body/body_forward.h"
+#include "core/body/procedural_body.h"
+#include "core/eval/physical_metrics.h"
+#include "core/motion/foot_contact.h"
+#include "core/motion/internal/clip_posing.h"
+
+namespace smd {
+namespace {
+
+struct Fixture {
+  BodyModel body;
+  std::unique_ptr<BodyModelTensors> tensors;
+  FootVertexSets feet;
+};
+
+const Fixture& Shared() {
+  static const Fixture* fixture = [] {
+    auto* f = new Fixture;
+    absl::StatusOr<BodyModel> body = BuildProceduralBody();
+    EXPECT_TRUE(body.ok()) << body.status();
+    f->body = *std::move(body);
+    absl::StatusOr<BodyModelTensors> t =
+        BodyModelTensors::Create(f->body, c10::Device(c10::kCPU));
+    EXPECT_TRUE(t.ok()) << t.status();
+    f->tensors = std::make_unique<BodyModelTensors>(*t);
+    f->feet = FootVertices(f->body);
+    return f;
+  }();
+  return *fixture;
+}
+
+// A shape with one named component set (the rest 0).
+std::vector<float> ShapeWith(const BodyModel& body, const std::string& name, float value) {
+  std::vector<float> shape(body.num_shape_components(), 0.0f);
+  for (int c = 0; c < body.num_shape_components(); ++c) {
+    if (body.shape_components[c].name == name) shape[c] = value;
+  }
+  return shape;
+}
+
+MotionClip Generate(const ProceduralClipSpec& spec) {
+  absl::StatusOr<MotionClip> clip = GenerateProceduralClip(Shared().body, spec);
+  EXPECT_TRUE(clip.ok()) << clip.status();
+  return clip.ok() ? *std::move(clip) : MotionClip{};
+}
+
+PhysicalMetrics Metrics(const MotionClip& clip) {
+  const Fixture& f = Shared();
+  absl::StatusOr<RowMatrixXf> verts = motion_internal::PoseClipVertices(*f.tensors, clip);
+  EXPECT_TRUE(verts.ok()) << verts.status();
+  absl::StatusOr<PhysicalMetrics> m =
+      ComputePhysicalMetrics(*verts, f.body.num_vertices(), {f.feet.left, f.feet.right});
+  EXPECT_TRUE(m.ok()) << m.status();
+  return m.ok() ? *m : PhysicalMetrics{};
+}
+
+Eigen::Quaternionf Quat(const MotionClip& clip, int f, int j) {
+  const Eigen::Vector3f r = clip.joint_rotations.block<1, 3>(f, 3 * j).transpose();
+  const float angle = r.norm();
+  if (angle < 1e-9f) return Eigen::Quaternionf::Identity();
+  return Eigen::Quaternionf(Eigen::AngleAxisf(angle, r / angle));
+}
+
+// Rotation angle (radians) between frames f and f + 1 of joint j.
+float Step(const MotionClip& clip, int f, int j) {
+  return Quat(clip, f, j).angularDistance(Quat(clip, f + 1, j));
+}
+
+TEST(ProceduralMotion, ActionNamesAndParsing) {
+  ASSERT_EQ(ActionNames().size(), static_cast<size_t>(kNumActions));
+  for (int a = 0; a < kNumActions; ++a) {
+    absl::StatusOr<Action> parsed = ParseAction(ActionNames()[a]);
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(static_cast<int>(*parsed), a);
+  }
+  EXPECT_FALSE(ParseAction("moonwalk").ok());
+}
+
+TEST(ProceduralMotion, RejectsBadSpecs) {
+  ProceduralClipSpec spec = SampleProceduralSpec(Action::kWalk, {}, 1);
+  spec.fps = 0;
+  EXPECT_FALSE(GenerateProceduralClip(Shared().body, spec).ok());
+  spec.fps = 20;
+  spec.shape.assign(Shared().body.num_shape_components() + 1, 0.0f);
+  EXPECT_FALSE(GenerateProceduralClip(Shared().body, spec).ok());
+}
+
+TEST(FootContact, FootVerticesAreLowAndMirrored) {
+  const Fixture& f = Shared();
+  ASSERT_GT(f.feet.left.size(), 20u);
+  ASSERT_EQ(f.feet.left.size(), f.feet.right.size());
+  for (int v : f.feet.left) {
+    EXPECT_GT(f.body.v_template(v, 0), 0.0f);   // the left foot is at +X
+    EXPECT_LT(f.body.v_template(v, 1), 0.06f);  // below half the ankle height
+  }
+}
+
+class EveryAction : public ::testing::TestWithParam<int> {};
+
+TEST_P(EveryAction, ValidDeterministicWithinLimitsAndSmooth) {
+  const Action action = static_cast<Action>(GetParam());
+  const Fixture& fx = Shared();
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    SCOPED_TRACE(absl::StrCat(ActionName(action), " seed ", seed));
+    std::vector<float> shape = ShapeWith(fx.body, "stature", 0.5f * (static_cast<int>(seed) - 2));
+    const ProceduralClipSpec spec = SampleProceduralSpec(action, shape, seed);
+    const MotionClip clip = Generate(spec);
+    ASSERT_TRUE(ValidateMotionClip(clip, 24).ok());
+    EXPECT_EQ(clip.num_frames(), 80);
+    EXPECT_EQ(clip.action, ActionName(action));
+    EXPECT_GE(clip.captions.size(), 3u);
+
+    const MotionClip again = Generate(spec);
+    EXPECT_TRUE(clip.joint_rotations.cwiseEqual(again.joint_rotations).all());
+    EXPECT_TRUE(clip.root_translation.cwiseEqual(again.root_translation).all());
+    EXPECT_EQ(clip.captions, again.captions);
+
+    const std::array<JointLimit, 24>& limits = ProceduralJointLimits();
+    for (int f = 0; f < clip.num_frames(); ++f) {
+      for (int j = 0; j < 24; ++j) {
+        for (int c = 0; c < 3; ++c) {
+          const float x = clip.joint_rotations(f, 3 * j + c);
+          ASSERT_TRUE(std::isfinite(x));
+          ASSERT_GE(x, limits[j].min(c) - 1e-4f) << "joint " << j << " axis " << c << " frame " << f;
+          ASSERT_LE(x, limits[j].max(c) + 1e-4f) << "joint " << j << " axis " << c << " frame " << f;
+        }
+      }
+    }
+    // Smoothness at 20 fps. Per-frame rotation of a joint: at most 0.6 rad (12 rad/s, the
+    // peak of a fast kick or throw; a pop from a discontinuity is a larger jump at one
+    // frame). Change of that rotation between consecutive steps (angular acceleration x
+    // dt^2): at most 0.3 rad, i.e. 120 rad/s^2; C1 curves sampled at 20 fps stay well
+    // below, a velocity discontinuity of a fast joint would not.
+    float max_step = 0, max_accel = 0;
+    for (int j = 1; j < 24; ++j) {
+      for (int f = 0; f + 2 < clip.num_frames(); ++f) {
+        const float a = Step(clip, f, j), b = Step(clip, f + 1, j);
+        max_step = std::max({max_step, a, b});
+        max_accel = std::max(max_accel, std::abs(b - a));
+      }
+    }
+    EXPECT_LT(max_step, 0.6f);
+    EXPECT_LT(max_accel, 0.3f);
+    // Root translation: no jump above 0.5 m per frame (10 m/s).
+    for (int f = 0; f + 1 < clip.num_frames(); ++f) {
+      EXPECT_LT((clip.root_translation.row(f + 1) - clip.root_translation.row(f)).norm(), 0.5f);
+    }
+    // The body stays on or above the ground: no frame's lowest vertex more than 5 mm
+    // below it (grounding makes grounded frames exact up to float rounding).
+    const PhysicalMetrics m = Metrics(clip);
+    EXPECT_LT(m.max_penetration_mm, 6.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Actions, EveryAction, ::testing::Range(0, kNumActions),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return ActionNames()[info.param];
+                         });
+
+TEST(ProceduralMotion, StaticPoseMetricFloorIsZero) {
+  // The metric's floor: a perfectly planted static body (zero pose on the ground) scores
+  // exactly 0 skating, penetration and floating. The gait thresholds below are set a
+  // few millimetres above this floor.
+  const Fixture& fx = Shared();
+  MotionClip clip;
+  clip.fps = 20;
+  clip.root_translation = RowMatrixXf::Zero(20, 3);
+  clip.joint_rotations = RowMatrixXf::Zero(20, 72);
+  const PhysicalMetrics m = Metrics(clip);
+  EXPECT_LT(m.skating_mm, 1e-3);
+  EXPECT_LT(m.penetration_mm, 1e-3);
+  EXPECT_LT(m.floating_mm, 1.0);
+  (void)fx;
+}
+
+// Thresholds for walks and runs (mm). The metric's floor on a planted static pose is 0
+// (above). A planted IK foot itself does not move; what remains is vertices of the sole
+// partially skinned to the shin, which shift as the knee bends, and the few frames at
+// lift-off and touch-down where a vertex still within the 5 mm contact band moves with the
+// foot. Measured on 5 bodies x 3 seeds: walk skating mean 0.6-0.8 mm/frame (max spikes
+// 2-15 mm at single frames), run 1.0-2.2 mm (max 6-16 mm), penetration at most 4.7 mm
+// (running flight frames, whose grounding correction is interpolated). A foot sliding at
+// walking speed scores ~70 mm per frame, so the bounds below (mean skating 1.5 mm walk /
+// 3 mm run, max 25 mm; penetration mean 0.5 mm, max 6 mm) still catch any real slide.
+TEST(ProceduralMotion, WalkAndRunKeepFeetPlantedOnSeveralBodies) {
+  const Fixture& fx = Shared();
+  const std::vector<std::vector<float>> shapes = {
+      {}, ShapeWith(fx.body, "stature", 2.0f), ShapeWith(fx.body, "stature", -2.0f),
+      ShapeWith(fx.body, "mass", 2.5f), ShapeWith(fx.body, "leg_length", 1.5f)};
+  for (Action action : {Action::kWalk, Action::kRun}) {
+    for (size_t i = 0; i < shapes.size(); ++i) {
+      for (uint32_t seed : {11u, 12u, 13u}) {
+        SCOPED_TRACE(absl::StrCat(ActionName(action), " shape ", i, " seed ", seed));
+        const MotionClip clip = Generate(SampleProceduralSpec(action, shapes[i], seed));
+        const PhysicalMetrics m = Metrics(clip);
+        std::printf("%s shape %zu seed %u: skating %.3f (max %.3f) pen %.3f (max %.3f) float %.3f (max %.3f) mm\n",
+                    ActionName(action).c_str(), i, seed, m.skating_mm, m.max_skating_mm,
+                    m.penetration_mm, m.max_penetration_mm, m.floating_mm, m.max_floating_mm);
+        EXPECT_GT(m.contact_steps, 20);
+        EXPECT_LT(m.skating_mm, action == Action::kWalk ? 1.5 : 3.0);
+        EXPECT_LT(m.max_skating_mm, 25.0);
+        EXPECT_LT(m.penetration_mm, 0.5);
+        EXPECT_LT(m.max_penetration_mm, 6.0);
+        if (action == Action::kWalk) {
+          // One foot is always down: the lowest vertex is on the ground every frame.
+          EXPECT_LT(m.floating_mm, 1.0);
+          EXPECT_LT(m.max_floating_mm, 3.0);
+        }
+      }
+    }
+  }
+}
+
+// Mean horizontal root speed (m/s) and mean peak root height above its start (m).
+float MeanSpeed(const MotionClip& clip) {
+  const int n = clip.num_frames();
+  Eigen::Vector3f d = (clip.root_translation.row(n - 1) - clip.root_translation.row(0)).transpose();
+  d.y() = 0;
+  float path = 0;
+  for (int f = 0; f + 1 < n; ++f) {
+    Eigen::Vector3f s = (clip.root_translation.row(f + 1) - clip.root_translation.row(f)).transpose();
+    s.y() = 0;
+    path += s.norm();
+  }
+  return path / clip.seconds();
+}
+
+TEST(ProceduralMotion, TallerBodiesWalkFasterWithLongerStrides) {
+  const Fixture& fx = Shared();
+  for (uint32_t seed : {5u, 6u, 7u}) {
+    ProceduralClipSpec tall = SampleProceduralSpec(Action::kWalk, ShapeWith(fx.body, "stature", 2.0f), seed);
+    ProceduralClipSpec small = SampleProceduralSpec(Action::kWalk, ShapeWith(fx.body, "stature", -2.0f), seed);
+    for (ProceduralClipSpec* s : {&tall, &small}) {
+      s->variation->start_from_rest = false;
+      s->variation->stop_at_end = false;
+    }
+    const float v_tall = MeanSpeed(Generate(tall));
+    const float v_small = MeanSpeed(Generate(small));
+    EXPECT_GT(v_tall, 1.08f * v_small) << "seed " << seed;
+  }
+}
+
+TEST(ProceduralMotion, HeavierBodiesJumpLowerAndWalkSlower) {
+  const Fixture& fx = Shared();
+  for (uint32_t seed : {5u, 6u}) {
+    ProceduralClipSpec light = SampleProceduralSpec(Action::kJump, ShapeWith(fx.body, "mass", -1.5f), seed);
+    ProceduralClipSpec heavy = SampleProceduralSpec(Action::kJump, ShapeWith(fx.body, "mass", 3.0f), seed);
+    const auto apex = [](const MotionClip& c) {
+      return c.root_translation.col(1).maxCoeff() - c.root_translation(0, 1);
+    };
+    const float h_light = apex(Generate(light));
+    const float h_heavy = apex(Generate(heavy));
+    EXPECT_GT(h_light, 1.2f * h_heavy) << "seed " << seed;
+    EXPECT_GT(h_heavy, 0.02f);
+    light.action = heavy.action = Action::kWalk;
+    light.variation = heavy.variation = SampleVariation(Action::kWalk, seed);
+    EXPECT_GT(MeanSpeed(Generate(light)), MeanSpeed(Generate(heavy)));
+  }
+}
+
+TEST(ProceduralMotion, WalkTurnsAsRequested) {
+  ProceduralClipSpec spec = SampleProceduralSpec(Action::kWalk, {}, 3);
+  spec.variation->initial_heading = 0;
+  spec.variation->turn = 1.5f;  // left: towards +X from +Z
+  spec.variation->turn_start = 0.1f;
+  spec.variation->turn_end = 0.6f;
+  spec.variation->start_from_rest = spec.variation->stop_at_end = false;
+  const MotionClip clip = Generate(spec);
+  const int n = clip.num_frames();
+  EXPECT_GT(clip.root_translation(n - 1, 0) - clip.root_translation(0, 0), 0.5f);
+}
+
+TEST(ProceduralMotion, GenerationSpeed) {
+  const Fixture& fx = Shared();
+  const int clips = 20;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < clips; ++i) {
+    Generate(SampleProceduralSpec(static_cast<Action>(i % kNumActions),
+                                  ShapeWith(fx.body, "mass", 0.1f * i), 100 + i));
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("generated %d 4-second clips in %.3f s: %.1f clips/s\n", clips, seconds,
+              clips / seconds);
+  EXPECT_LT(seconds / clips, 1.0);  // a loose bound; the target is >= 20 clips/s
+}
+
+}  // namespace
+}  // namespace smd
