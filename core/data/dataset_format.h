@@ -90,9 +90,10 @@ struct ShardInfo {
   int64_t frames = 0;
 };
 
+// Counts of one split; mirrored clips and subjects count as clips and subjects of their own.
 struct SplitCounts {
-  int64_t samples = 0;
-  int64_t clips = 0;
+  int64_t samples = 0;   // windows
+  int64_t clips = 0;     // clips that gave at least one window
   int64_t subjects = 0;
   int64_t frames = 0;
   std::map<std::string, int64_t> samples_per_action;
