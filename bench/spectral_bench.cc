@@ -50,7 +50,7 @@ void BM_BasisMakeHuman(benchmark::State& state) {
   state.counters["N"] = body->num_vertices();
 }
 BENCHMARK(BM_BasisMakeHuman)
-    ->Args({256, 0})->Args({1024, 0})->Args({1024, 1536})->Args({1024, 3072})
+    ->Args({256, 0})->Args({1024, 0})->Args({1024, 1536})->Args({2048, 0})
     ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 // Spectra (k eigenpairs) against a dense LAPACK decomposition of every eigenpair, on
