@@ -27,18 +27,18 @@ struct LimitRow {
   float min_x, max_x, min_y, max_y, min_z, max_z;
 };
 constexpr LimitRow kLimitRows[] = {
-    {0, -1.75f, 0.60f, -3.1416f, 3.1416f, -0.60f, 0.60f},  // root: crawl pitches 1.45 rad
+    {0, -1.75f, 1.60f, -3.1416f, 3.1416f, -0.60f, 0.60f},  // root: crawl pitches to 1.45 rad
     {1, -2.10f, 0.80f, -0.80f, 0.80f, -0.60f, 1.00f},      // left_hip: flexion to 120 deg
     {3, -0.40f, 0.70f, -0.60f, 0.60f, -0.45f, 0.45f},      // spine1
     {4, -0.02f, 2.45f, -0.02f, 0.02f, -0.02f, 0.02f},      // left_knee: a +X hinge
     {6, -0.40f, 0.70f, -0.60f, 0.60f, -0.45f, 0.45f},      // spine2
-    {7, -0.90f, 0.90f, -0.50f, 0.50f, -0.50f, 0.50f},      // left_ankle
+    {7, -1.15f, 0.90f, -0.70f, 0.70f, -0.60f, 0.60f},      // left_ankle: toe-off 62 deg
     {9, -0.40f, 0.70f, -0.60f, 0.60f, -0.45f, 0.45f},      // spine3
     {10, -0.70f, 0.40f, -0.10f, 0.10f, -0.10f, 0.10f},     // left_foot (toes)
     {12, -0.70f, 0.60f, -0.60f, 0.60f, -0.40f, 0.40f},     // neck
     {13, -0.30f, 0.30f, -0.40f, 0.40f, -0.40f, 0.60f},     // left_collar
     {15, -0.70f, 0.60f, -0.60f, 0.60f, -0.40f, 0.40f},     // head
-    {16, -1.90f, 1.90f, -1.90f, 1.20f, -1.70f, 1.70f},     // left_shoulder: overhead
+    {16, -2.00f, 2.00f, -1.90f, 1.20f, -1.70f, 1.70f},     // left_shoulder: overhead
     {18, -0.30f, 0.30f, -2.40f, 0.02f, -0.30f, 0.30f},     // left_elbow: -Y hinge
     {20, -0.90f, 0.90f, -0.90f, 0.90f, -0.90f, 0.90f},     // left_wrist
     {22, -0.40f, 0.40f, -0.40f, 0.40f, -0.40f, 0.40f},     // left_hand

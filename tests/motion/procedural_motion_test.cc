@@ -146,15 +146,23 @@ TEST_P(EveryAction, ValidDeterministicWithinLimitsAndSmooth) {
     // dt^2): at most 0.3 rad, i.e. 120 rad/s^2; C1 curves sampled at 20 fps stay well
     // below, a velocity discontinuity of a fast joint would not.
     float max_step = 0, max_accel = 0;
+    int step_joint = -1, accel_joint = -1, step_frame = -1;
     for (int j = 1; j < 24; ++j) {
       for (int f = 0; f + 2 < clip.num_frames(); ++f) {
         const float a = Step(clip, f, j), b = Step(clip, f + 1, j);
-        max_step = std::max({max_step, a, b});
-        max_accel = std::max(max_accel, std::abs(b - a));
+        if (std::max(a, b) > max_step) {
+          max_step = std::max(a, b);
+          step_joint = j;
+          step_frame = f;
+        }
+        if (std::abs(b - a) > max_accel) {
+          max_accel = std::abs(b - a);
+          accel_joint = j;
+        }
       }
     }
-    EXPECT_LT(max_step, 0.6f);
-    EXPECT_LT(max_accel, 0.3f);
+    EXPECT_LT(max_step, 0.6f) << "joint " << step_joint << " frame " << step_frame;
+    EXPECT_LT(max_accel, 0.3f) << "joint " << accel_joint;
     // Root translation: no jump above 0.5 m per frame (10 m/s).
     for (int f = 0; f + 1 < clip.num_frames(); ++f) {
       EXPECT_LT((clip.root_translation.row(f + 1) - clip.root_translation.row(f)).norm(), 0.5f);

@@ -47,11 +47,12 @@ PoseTrack GenerateJump(const GeneratorInput& in) {
     travel_curve.Add(t, dist);
     arm_curve.Add(t, 0);
     height_curve.Add(t + t_crouch, y0 - crouch);
-    arm_curve.Add(t + t_crouch, -0.7f);
+    arm_curve.Add(t + t_crouch, -0.5f);
     const float takeoff = t + t_crouch + t_push;
     height_curve.Add(takeoff, y0, v0);  // Hermite through (y, v) matches the parabola
     height_curve.Add(takeoff + flight, y0, -v0);
-    arm_curve.Add(takeoff, 2.0f * v.amplitude);
+    arm_curve.Add(takeoff, 0.9f * v.amplitude);
+    arm_curve.Add(takeoff + 0.5f * flight, 1.3f * v.amplitude);
     arm_curve.Add(takeoff + flight, 1.0f);
     travel_curve.Add(t + t_crouch, dist);
     travel_curve.Add(takeoff + flight + t_absorb, dist + v.travel);

@@ -19,7 +19,7 @@ PoseTrack GenerateKick(const GeneratorInput& in) {
   const float side = leg == 0 ? 1.0f : -1.0f;
   const int reps = std::max(1, v.repetitions);
   const float pace = std::clamp(v.speed * s.mass_factor, 0.6f, 1.4f);
-  const float per = std::min((in.duration() - 0.4f) / reps, 1.6f / pace);
+  const float per = std::min((in.duration() - 0.4f) / reps, 2.0f / pace);
   const float lead = std::max(0.2f, 0.5f * (in.duration() - reps * per));
   const float height = std::clamp(1.2f * v.amplitude * s.mass_factor, 0.6f, 1.7f);  // hip flexion
   // Keyed kicking-leg angles (hip flexion as "forward", knee as "elbow") and a blend
