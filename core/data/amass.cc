@@ -127,7 +127,11 @@ absl::StatusOr<MotionClip> ParseAmass(const NpzArrays& arrays, absl::string_view
   }
   if (info != nullptr) {
     info->gender.clear();
-    if (auto it = arrays.find("gender"); it != arrays.end() && it->second.dtype == NpyDtype::kUInt8) {
+    if (auto it = arrays.find("gender"); it != arrays.end() && it->second.dtype == NpyDtype::kUnicode) {
+      // AMASS writes np.array('female'): a '<U6' scalar.
+      const std::vector<std::string> strings = it->second.ToStrings();
+      if (!strings.empty()) info->gender = strings[0];
+    } else if (it != arrays.end() && it->second.dtype == NpyDtype::kUInt8) {
       info->gender.assign(it->second.data);
       while (!info->gender.empty() && info->gender.back() == '\0') info->gender.pop_back();
     }

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/util/file_util.h"
@@ -146,8 +147,20 @@ class HeaderParser {
 
 // Maps a descriptor to a dtype; *swap is set for big-endian multi-byte types.
 absl::StatusOr<NpyDtype> DtypeFromDescr(const std::string& descr, bool* swap,
-                                        absl::string_view source) {
+                                        int* string_length, absl::string_view source) {
   *swap = false;
+  *string_length = 0;
+  // '<U7': 7 UCS-4 characters per element.
+  if (descr.size() >= 3 && (descr[0] == '<' || descr[0] == '>' || descr[0] == '=') &&
+      descr[1] == 'U') {
+    int64_t length = 0;
+    if (absl::SimpleAtoi(absl::string_view(descr).substr(2), &length) && length > 0 &&
+        length < (1 << 20)) {
+      *swap = descr[0] == '>';
+      *string_length = static_cast<int>(length);
+      return NpyDtype::kUnicode;
+    }
+  }
   if (descr.size() >= 2) {
     const char order = descr[0];
     const std::string kind = descr.substr(1);
@@ -174,12 +187,12 @@ absl::StatusOr<NpyDtype> DtypeFromDescr(const std::string& descr, bool* swap,
   std::string hint;
   if (absl::StrContains(descr, "O")) {
     hint = " (object arrays are Python pickles; convert the model with numpy first)";
-  } else if (absl::StrContains(descr, "U") || absl::StrContains(descr, "S")) {
-    hint = " (string arrays are not numeric)";
+  } else if (absl::StrContains(descr, "S")) {
+    hint = " (byte-string arrays are not supported; unicode '<U' arrays are)";
   }
   return absl::InvalidArgumentError(absl::StrCat(
       source, ": unsupported dtype '", descr,
-      "'; supported: <f4 <f8 <i4 <i8 <u4 |u1 |b1 (and their big-endian forms)", hint));
+      "'; supported: <f4 <f8 <i4 <i8 <u4 |u1 |b1 <U (and their big-endian forms)", hint));
 }
 
 // Reorders `n` elements of `item` bytes from Fortran order (first index fastest) to C
@@ -235,6 +248,8 @@ std::vector<Out> Convert(const NpyArray& a) {
     case NpyDtype::kBool:
       for (int64_t i = 0; i < n; ++i) out[i] = static_cast<Out>(a.data[i] != 0);
       break;
+    case NpyDtype::kUnicode:
+      return {};  // strings have no numeric value
   }
   return out;
 }
@@ -249,6 +264,7 @@ size_t NpyItemSize(NpyDtype dtype) {
     case NpyDtype::kFloat32:
     case NpyDtype::kInt32:
     case NpyDtype::kUInt32:
+    case NpyDtype::kUnicode:
       return 4;
     case NpyDtype::kUInt8:
     case NpyDtype::kBool:
@@ -266,8 +282,76 @@ absl::string_view NpyDescr(NpyDtype dtype) {
     case NpyDtype::kUInt32: return "<u4";
     case NpyDtype::kUInt8: return "|u1";
     case NpyDtype::kBool: return "|b1";
+    case NpyDtype::kUnicode: return "<U";
   }
   return "?";
+}
+
+size_t NpyArray::item_size() const {
+  return dtype == NpyDtype::kUnicode ? NpyItemSize(dtype) * static_cast<size_t>(string_length)
+                                     : NpyItemSize(dtype);
+}
+
+std::vector<std::string> NpyArray::ToStrings() const {
+  if (dtype != NpyDtype::kUnicode) return {};
+  std::vector<std::string> out;
+  const int64_t n = num_elements();
+  for (int64_t i = 0; i < n; ++i) {
+    std::string text;
+    for (int c = 0; c < string_length; ++c) {
+      uint32_t cp;
+      std::memcpy(&cp, data.data() + (i * string_length + c) * 4, 4);
+      if (cp == 0) break;  // NumPy pads with NULs
+      // UTF-8 encoding of one code point.
+      if (cp < 0x80) {
+        text += static_cast<char>(cp);
+      } else if (cp < 0x800) {
+        text += static_cast<char>(0xC0 | (cp >> 6));
+        text += static_cast<char>(0x80 | (cp & 0x3F));
+      } else if (cp < 0x10000) {
+        text += static_cast<char>(0xE0 | (cp >> 12));
+        text += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+        text += static_cast<char>(0x80 | (cp & 0x3F));
+      } else {
+        text += static_cast<char>(0xF0 | (cp >> 18));
+        text += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+        text += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+        text += static_cast<char>(0x80 | (cp & 0x3F));
+      }
+    }
+    out.push_back(std::move(text));
+  }
+  return out;
+}
+
+NpyArray MakeNpyStringArray(std::vector<int64_t> shape, const std::vector<std::string>& values) {
+  // Decode UTF-8 to code points; the longest string sets the element length.
+  std::vector<std::vector<uint32_t>> decoded;
+  size_t longest = 1;
+  for (const std::string& value : values) {
+    std::vector<uint32_t> cps;
+    for (size_t i = 0; i < value.size();) {
+      const auto b = static_cast<unsigned char>(value[i]);
+      const int extra = b < 0x80 ? 0 : b < 0xE0 ? 1 : b < 0xF0 ? 2 : 3;
+      uint32_t cp = extra == 0 ? b : b & (0x3F >> extra);
+      for (int k = 1; k <= extra && i + k < value.size(); ++k) {
+        cp = (cp << 6) | (static_cast<unsigned char>(value[i + k]) & 0x3F);
+      }
+      cps.push_back(cp);
+      i += 1 + extra;
+    }
+    longest = std::max(longest, cps.size());
+    decoded.push_back(std::move(cps));
+  }
+  NpyArray a;
+  a.dtype = NpyDtype::kUnicode;
+  a.shape = std::move(shape);
+  a.string_length = static_cast<int>(longest);
+  a.data.assign(decoded.size() * longest * 4, '\0');
+  for (size_t i = 0; i < decoded.size(); ++i) {
+    std::memcpy(a.data.data() + i * longest * 4, decoded[i].data(), decoded[i].size() * 4);
+  }
+  return a;
 }
 
 int64_t NpyArray::num_elements() const {
@@ -314,12 +398,17 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes, absl::string_view sou
   HeaderParser parser(bytes.substr(prefix, header_size), source);
   SMD_ASSIGN_OR_RETURN(Header header, parser.Parse());
   bool swap = false;
-  SMD_ASSIGN_OR_RETURN(NpyDtype dtype, DtypeFromDescr(header.descr, &swap, source));
+  int string_length = 0;
+  SMD_ASSIGN_OR_RETURN(NpyDtype dtype,
+                       DtypeFromDescr(header.descr, &swap, &string_length, source));
 
   NpyArray array;
   array.dtype = dtype;
   array.shape = header.shape;
-  const size_t item = NpyItemSize(dtype);
+  array.string_length = string_length;
+  const size_t item = array.item_size();
+  // Byte order applies per scalar: per character for strings.
+  const size_t swap_unit = NpyItemSize(dtype);
   // Guard the size product: a corrupt header must not overflow into a small number.
   uint64_t expected = item;
   for (int64_t d : header.shape) {
@@ -338,8 +427,8 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes, absl::string_view sou
   }
   array.data.assign(bytes.data() + prefix + header_size, present);
   if (swap) {
-    for (size_t i = 0; i < array.data.size(); i += item) {
-      std::reverse(array.data.begin() + i, array.data.begin() + i + item);
+    for (size_t i = 0; i < array.data.size(); i += swap_unit) {
+      std::reverse(array.data.begin() + i, array.data.begin() + i + swap_unit);
     }
   }
   if (header.fortran_order) array.data = FortranToC(array.data, array.shape, item);
@@ -353,7 +442,11 @@ std::string FormatNpy(const NpyArray& array) {
     if (i + 1 < array.shape.size()) shape += " ";
   }
   shape += ")";
-  std::string dict = absl::StrCat("{'descr': '", NpyDescr(array.dtype),
+  const std::string descr =
+      array.dtype == NpyDtype::kUnicode
+          ? absl::StrCat(NpyDescr(array.dtype), array.string_length)
+          : std::string(NpyDescr(array.dtype));
+  std::string dict = absl::StrCat("{'descr': '", descr,
                                   "', 'fortran_order': False, 'shape': ", shape, ", }");
   // Pad with spaces and end with '\n' so that magic + version + length + header is a
   // multiple of 64 bytes (NumPy aligns the data for memory mapping).

@@ -12,8 +12,9 @@
 // Supported dtypes: float32 ('<f4'), float64 ('<f8'), int32 ('<i4'), int64 ('<i8'),
 // uint32 ('<u4'), uint8 ('|u1') and bool ('|b1'). Big-endian files ('>f4', ...) are
 // byte-swapped on load; Fortran-order arrays are transposed to C order on load, so an
-// NpyArray in memory is always little-endian and C order. Strings ('<U'), objects ('|O',
-// i.e. pickles such as SMPL's original .pkl contents) and structured dtypes are refused.
+// NpyArray in memory is always little-endian and C order. Unicode strings ('<U<n>', e.g.
+// AMASS's `gender`) are kept as UCS-4 and read with ToStrings(); objects ('|O', i.e.
+// pickles such as SMPL's original .pkl contents) and structured dtypes are refused.
 #ifndef SMD_CORE_UTIL_NPZ_H_
 #define SMD_CORE_UTIL_NPZ_H_
 
@@ -28,11 +29,12 @@
 
 namespace smd {
 
-enum class NpyDtype { kFloat32, kFloat64, kInt32, kInt64, kUInt32, kUInt8, kBool };
+// kUnicode: fixed-length UCS-4 strings, NpyArray::string_length characters each.
+enum class NpyDtype { kFloat32, kFloat64, kInt32, kInt64, kUInt32, kUInt8, kBool, kUnicode };
 
-// Bytes per element (4, 8, 4, 8, 4, 1, 1).
+// Bytes per element (4, 8, 4, 8, 4, 1, 1; per character, 4, for kUnicode).
 size_t NpyItemSize(NpyDtype dtype);
-// NumPy's little-endian descriptor, e.g. "<f4", "|b1".
+// NumPy's little-endian descriptor, e.g. "<f4", "|b1" ("<U" for kUnicode, without length).
 absl::string_view NpyDescr(NpyDtype dtype);
 
 // One array. `data` holds num_elements() * NpyItemSize(dtype) bytes, little-endian, in C
@@ -41,6 +43,10 @@ struct NpyArray {
   NpyDtype dtype = NpyDtype::kFloat64;
   std::vector<int64_t> shape;  // {} is a scalar (one element)
   std::string data;
+  int string_length = 0;  // characters per element, kUnicode only
+
+  // Bytes per element: NpyItemSize(dtype), times string_length for kUnicode.
+  size_t item_size() const;
 
   // The product of `shape` (1 for a scalar).
   int64_t num_elements() const;
@@ -51,7 +57,14 @@ struct NpyArray {
   std::vector<float> ToFloat() const;
   std::vector<double> ToDouble() const;
   std::vector<int64_t> ToInt64() const;
+  // kUnicode elements as UTF-8 (trailing NULs, NumPy's padding, dropped); for any other
+  // dtype, an empty vector.
+  std::vector<std::string> ToStrings() const;
 };
+
+// A kUnicode array of `shape` holding `values` (C order), padded to the longest.
+// REQUIRES: values.size() == product(shape); values are ASCII or UTF-8.
+NpyArray MakeNpyStringArray(std::vector<int64_t> shape, const std::vector<std::string>& values);
 
 using NpzArrays = std::map<std::string, NpyArray>;  // entry name without ".npy" -> array
 
@@ -88,7 +101,7 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes, absl::string_view sou
 
 // The .npy bytes of `array` (version 1.0, or 2.0 for headers over 64 KiB), header padded
 // so the data starts 64-byte aligned, as NumPy writes it.
-// REQUIRES: array.data.size() == array.num_elements() * NpyItemSize(array.dtype).
+// REQUIRES: array.data.size() == array.num_elements() * array.item_size().
 std::string FormatNpy(const NpyArray& array);
 
 // Parses .npz bytes: every zip entry (stored or deflated, CRC-32 checked) is parsed as

@@ -34,9 +34,8 @@ NpzArrays AmassFixture(int frames, double fps = 60) {
   arrays["betas"] = MakeNpyArray<float>({16}, betas);
   const double rate[1] = {fps};
   arrays["mocap_framerate"] = MakeNpyArray<double>({}, rate);
-  const std::string gender = "female";
-  arrays["gender"] = MakeNpyArray<uint8_t>(
-      {static_cast<int64_t>(gender.size())}, reinterpret_cast<const uint8_t*>(gender.data()));
+  // As AMASS writes it: np.array('female'), a '<U6' scalar.
+  arrays["gender"] = MakeNpyStringArray({}, {"female"});
   return arrays;
 }
 

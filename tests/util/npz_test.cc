@@ -231,15 +231,39 @@ TEST(ParseNpy, RejectsBadInput) {
   EXPECT_EQ(ParseNpy(good.substr(0, 30), "t.npy").status().code(), absl::StatusCode::kDataLoss);
   EXPECT_EQ(ParseNpy(good + "xx", "long.npy").status().code(), absl::StatusCode::kDataLoss);
 
-  absl::Status unicode = ParseNpy(NpyFixture("<U5", false, "(1,)", std::string(20, 'a')), "u").status();
-  EXPECT_EQ(unicode.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(unicode.message(), HasSubstr("'<U5'"));
+  absl::Status bytes_string = ParseNpy(NpyFixture("|S5", false, "(1,)", std::string(5, 'a')), "s").status();
+  EXPECT_EQ(bytes_string.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(bytes_string.message(), HasSubstr("'|S5'"));
   absl::Status object = ParseNpy(NpyFixture("|O", false, "(1,)", std::string(8, 'a')), "o").status();
   EXPECT_THAT(object.message(), HasSubstr("pickle"));
   EXPECT_FALSE(ParseNpy(NpyFixture("<f2", false, "(1,)", "ab"), "f2").ok());
   EXPECT_FALSE(ParseNpy(NpyFixture("<f4", false, "(1, x)", "abcd"), "shape").ok());
   EXPECT_FALSE(ParseNpy(NpyFixture("<f4", false, "(99999999999, 99999999999, 99999999999)", ""),
                         "overflow").ok());
+}
+
+// AMASS stores `gender` as a NumPy unicode scalar: np.array('female') is '<U6', UCS-4.
+TEST(ParseNpy, ReadsUnicodeStrings) {
+  std::string female;
+  for (char c : std::string("female")) female += std::string(1, c) + std::string(3, '\0');
+  absl::StatusOr<NpyArray> scalar = ParseNpy(NpyFixture("<U6", false, "()", female), "g.npy");
+  ASSERT_TRUE(scalar.ok()) << scalar.status();
+  EXPECT_EQ(scalar->dtype, NpyDtype::kUnicode);
+  EXPECT_EQ(scalar->ToStrings(), std::vector<std::string>{"female"});
+  EXPECT_TRUE(scalar->ToFloat().empty());
+  // Shorter elements are NUL-padded; big-endian characters are swapped.
+  std::string pair;
+  for (char c : std::string("ab")) pair += std::string(3, '\0') + std::string(1, c);
+  pair += std::string(3, '\0') + "c" + std::string(4, '\0');
+  absl::StatusOr<NpyArray> two = ParseNpy(NpyFixture(">U2", false, "(2,)", pair), "p.npy");
+  ASSERT_TRUE(two.ok()) << two.status();
+  EXPECT_EQ(two->ToStrings(), (std::vector<std::string>{"ab", "c"}));
+  // Round trip through the writer, non-ASCII included.
+  const NpyArray made = MakeNpyStringArray({3}, {"male", "neutral", "f\xc3\xa9"});
+  absl::StatusOr<NpyArray> back = ParseNpy(FormatNpy(made), "rt.npy");
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->string_length, 7);
+  EXPECT_EQ(back->ToStrings(), (std::vector<std::string>{"male", "neutral", "f\xc3\xa9"}));
 }
 
 TEST(FormatNpy, MatchesNumPyLayoutAndRoundTrips) {
