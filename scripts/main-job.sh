@@ -1,23 +1,35 @@
 #!/usr/bin/env bash
-# The main job, for now: set up, build, then compute the spectral basis of a real body
-# mesh (the CC0 MakeHuman body) and print its reconstruction-error table (paper Fig. 3).
+# The main job: set up, build, then walk the most complete user path that exists so far,
+# on smd's own procedural body (no downloads needed):
+#   1. build the procedural body and describe its shape space;
+#   2. sample a random body in a random pose (OBJ, opens in any mesh viewer);
+#   3. compute the body's spectral basis and print its reconstruction-error table;
+#   4. build a small procedural motion dataset (spectral coefficients, captions, splits);
+#   5. export one of its motions as an OBJ sequence.
 #
-#   scripts/main-job.sh
-#
-# The MakeHuman assets are read from ../shared/data/makehuman beside the checkout, or
-# from $SMD_MAKEHUMAN_DIR (a copy of the MPFB2/MakeHuman asset tree: 3dobjs/base.obj and
-# mesh_metadata/basemesh_vertex_groups.json).
+#   scripts/main-job.sh            (outputs land in ./out)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
-assets="${SMD_MAKEHUMAN_DIR:-../shared/data/makehuman}"
-if [ ! -f "$assets/3dobjs/base.obj" ]; then
-  echo "main-job: MakeHuman assets not found in $assets (set SMD_MAKEHUMAN_DIR)" >&2
-  exit 1
-fi
+smd="${SMD_BUILD_DIR:-build}/tools/smd"
 mkdir -p out
-build_dir="${SMD_BUILD_DIR:-build}"
-"$build_dir/tools/smd" basis "$assets/3dobjs/base.obj" \
-  --group body --groups "$assets/mesh_metadata/basemesh_vertex_groups.json" --units dm \
-  --error-ply out/makehuman-basis-error.ply
+
+"$smd" body build
+"$smd" body info
+"$smd" body sample --random --seed 7 --pose random --out out/body-random.obj
+"$smd" body sample --pose tpose --out out/body-tpose.obj
+"$smd" basis out/body-tpose.obj --k 1024 --error-ply out/body-basis-error.ply
+"$smd" data build --source procedural --subjects 10 --clips 40 --seed 1 --mirror \
+  --out out/data-demo
+"$smd" data info out/data-demo
+"$smd" data export-clip out/data-demo --index 0 --out out/clip-demo
+
+cat <<'DONE'
+
+main job done. Outputs in out/:
+  body-random.obj          a random body in a random pose
+  body-basis-error.ply     per-vertex spectral reconstruction error at k = 1024 (colours)
+  data-demo/               a small procedural motion dataset (smd data info out/data-demo)
+  clip-demo/frame_*.obj    one motion of that dataset as an OBJ sequence
+DONE
