@@ -2,6 +2,7 @@
 // rise about the ball of the foot, swing arcs, and the pelvis height limited by leg reach.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/motion/internal/curves.h"
 #include "core/motion/internal/ground_path.h"
@@ -29,6 +30,7 @@ struct GaitParams {
   float arm_swing;    // rad, shoulder swing amplitude
   float elbow;        // rad, mean elbow flexion
   float pelvis_yaw;   // rad, pelvis rotation amplitude
+  float swing_knee;   // rad, peak knee flexion imposed in swing
   bool run;
 };
 
@@ -60,6 +62,7 @@ GaitParams MakeParams(const Subject& s, const MotionVariation& v, bool run) {
   p.arm_swing = (run ? 0.55f : 0.3f) * amp * std::min(1.0f, std::sqrt(froude / (run ? 1.0f : 0.22f)));
   p.elbow = run ? 1.4f : 0.3f;
   p.pelvis_yaw = (run ? 0.1f : 0.08f) * amp;
+  p.swing_knee = run ? 1.1f : 0.7f;
   return p;
 }
 
@@ -74,6 +77,12 @@ struct FootTarget {
   float toe_bend;  // rad, foot joint (toes) local +X rotation
   bool stance;
   float relax;     // 0 in stance, up to 1 mid-swing: how much leg reach may be ignored
+  float yaw;       // rad, the foot's heading (toe direction about +Y)
+  // rad, least knee flexion: 0 in stance, a smooth bump in swing. Without it the swing
+  // knee only bends where the hip-ankle distance dips below the leg's reach, and near full
+  // extension the knee angle is extremely sensitive to that distance (d ~ cos(bend / 2)),
+  // so the knee popped by > 1 rad in the one frame where the ankle passed under the hip.
+  float min_knee;
 };
 
 class GaitPlanner {
@@ -129,6 +138,8 @@ class GaitPlanner {
       out.toe_bend = -0.8f * pitch;
       out.stance = true;
       out.relax = 0.0f;
+      out.yaw = here.yaw;
+      out.min_knee = 0.0f;
       return out;
     }
     const float sw = (u - p_.duty) / (1.0f - p_.duty);
@@ -138,12 +149,18 @@ class GaitPlanner {
     RollAboutBall(k, here, rise, &start, &unused);
     // The foot leaves the ground before it travels and stops travelling before it lands,
     // so no vertex near the ground moves horizontally (the skating metric's contact band).
-    const float a = SmootherStep(0.15f, 0.85f, sw);
+    // Horizontal travel: a cubic ease over the middle 90% of the swing. The former quintic
+    // over the middle 70% peaked at 2.7x the mean swing speed (~0.45 m/frame at 20 fps,
+    // far above a real swing foot's ~0.25) and swung the thigh by ~1 rad in one frame.
+    const float ac = std::clamp((sw - 0.05f) / 0.9f, 0.0f, 1.0f);
+    const float a = ac * ac * (3.0f - 2.0f * ac);
     out.ankle = (1 - a) * start + a * next.ankle;
     out.ankle.y() += p_.lift * ratio * LiftProfile(sw);
     const float pitch = rise * (1.0f - SmootherStep(0.0f, 0.45f, sw)) -
                         p_.toe_up * ratio * Window(0.35f, 1.0f, 0.3f, sw);
-    out.rotation = RotY((1 - a) * here.yaw + a * next.yaw) * RotX(pitch);
+    out.yaw = (1 - a) * here.yaw + a * next.yaw;
+    out.rotation = RotY(out.yaw) * RotX(pitch);
+    out.min_knee = p_.swing_knee * ratio * LiftProfile(sw);
     out.toe_bend = -0.8f * rise * (1.0f - SmootherStep(0.0f, 0.3f, sw));
     out.stance = false;
     out.relax = LiftProfile(sw);
@@ -171,6 +188,56 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
   PoseTrack track;
   track.frames.resize(in.frames);
   track.grounded.resize(in.frames);
+  // Pelvis height, first pass: per frame the lowest of the preferred height and what each
+  // leg reaches (a swing leg relaxed), then smoothed in time. The reach limit of a
+  // landing leg falls fast in the last swing frames (its foot far ahead, its relaxation
+  // ending), and following it frame by frame dropped the pelvis by > 10 cm in one frame,
+  // which the knees then absorbed as a > 0.7 rad/frame jump. An erosion (running minimum
+  // over +-2r frames) followed by two box blurs of radius r stays at or below every
+  // frame's limit (each output averages minima over windows that contain that frame)
+  // and is C1 in time.
+  const int r = std::max(1, static_cast<int>(std::lround(0.05f * in.fps)));
+  std::vector<float> height(in.frames);
+  for (int f = 0; f < in.frames; ++f) {
+    const float t = in.time(f);
+    const float ratio = path.SpeedRatio(t);
+    const float phase = planner.FootPhase(0, t);
+    const float cycle = 2 * kPi * phase;
+    const float mid = 2 * kPi * (phase - 0.5f * p.duty);
+    const float heading = path.Heading(t);
+    const float yaw_osc = -p.pelvis_yaw * ratio * std::cos(cycle);
+    const Eigen::Quaternionf root = RotY(heading + yaw_osc) * RotX(p.lean * ratio);
+    const Eigen::Vector3f left(std::cos(heading), 0.0f, -std::sin(heading));
+    const Eigen::Vector3f pelvis = path.Position(t) + p.sway * ratio * std::cos(mid) * left;
+    // Walking vaults over the stance leg (highest at mid-stance), running compresses it
+    // (lowest at mid-stance); then no higher than both legs can reach.
+    const float bob_sign = run ? -1.0f : 1.0f;
+    float candidates[3];
+    candidates[0] = stand_height - p.crouch * ratio +
+                    bob_sign * p.bob * ratio * std::cos(2 * mid) - 0.005f;
+    for (int k = 0; k < 2; ++k) {
+      const FootTarget foot = planner.Evaluate(k, t);
+      candidates[1 + k] =
+          ReachableHeight(s, kLHip + k, pelvis, root, foot.ankle, 0.97f) + 0.5f * foot.relax;
+    }
+    height[f] = SmoothMin(candidates, 3, 0.01f);
+  }
+  const auto clamp_frame = [&](int g) { return std::clamp(g, 0, in.frames - 1); };
+  std::vector<float> eroded(in.frames), tmp(in.frames);
+  for (int f = 0; f < in.frames; ++f) {
+    float m = height[f];
+    for (int d = -2 * r; d <= 2 * r; ++d) m = std::min(m, height[clamp_frame(f + d)]);
+    eroded[f] = m;
+  }
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int f = 0; f < in.frames; ++f) {
+      float sum = 0;
+      for (int d = -r; d <= r; ++d) sum += eroded[clamp_frame(f + d)];
+      tmp[f] = sum / (2 * r + 1);
+    }
+    eroded.swap(tmp);
+  }
+
   for (int f = 0; f < in.frames; ++f) {
     const float t = in.time(f);
     const float ratio = path.SpeedRatio(t);
@@ -187,23 +254,15 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
     Eigen::Vector3f pelvis = path.Position(t) + p.sway * ratio * std::cos(mid) * left;
 
     FootTarget feet[2] = {planner.Evaluate(0, t), planner.Evaluate(1, t)};
-    // Vertical: walking vaults over the stance leg (highest at mid-stance), running
-    // compresses it (lowest at mid-stance); then no higher than both legs can reach.
-    const float bob_sign = run ? -1.0f : 1.0f;
-    float candidates[3];
-    candidates[0] = stand_height - p.crouch * ratio +
-                    bob_sign * p.bob * ratio * std::cos(2 * mid) - 0.005f;
-    for (int k = 0; k < 2; ++k) {
-      candidates[1 + k] = ReachableHeight(s, kLHip + k, pelvis, pose.local[kPelvis],
-                                          feet[k].ankle, 0.97f) +
-                          0.5f * feet[k].relax;
-    }
-    pelvis.y() = SmoothMin(candidates, 3, 0.01f);
+    pelvis.y() = eroded[f];
     pose.pelvis = pelvis;
 
     for (int k = 0; k < 2; ++k) {
+      // The kneecap faces between the body's heading and the foot's: on a turn a planted
+      // foot keeps the yaw it landed with while the body turns on, and facing the knee
+      // along the heading alone put the whole difference into the ankle's twist.
       SolveLegIk(s, kLHip + k, feet[k].ankle, feet[k].rotation,
-                 HeadingDirection(heading), &pose);
+                 HeadingDirection(0.5f * (heading + feet[k].yaw)), &pose, feet[k].min_knee);
       pose.local[kLFoot + k] = RotX(feet[k].toe_bend);
     }
     track.grounded[f] = (feet[0].stance || feet[1].stance) ? 1 : 0;

@@ -38,7 +38,7 @@ float LegReach(const Subject& subject, int hip) {
 
 float SolveLegIk(const Subject& subject, int hip, const Eigen::Vector3f& ankle_target,
                  const Eigen::Quaternionf& foot_rotation, const Eigen::Vector3f& pole,
-                 FramePose* pose) {
+                 FramePose* pose, float min_bend) {
   const int knee = hip + 3, ankle = hip + 6;
   const LegGeometry g = Geometry(subject, hip);
   const Eigen::Quaternionf& root = pose->local[kPelvis];
@@ -49,7 +49,7 @@ float SolveLegIk(const Subject& subject, int hip, const Eigen::Vector3f& ankle_t
   const float lsq = g.thigh.squaredNorm() + g.shin.squaredNorm();
   // |u + Rx(b) w|^2 = lsq + 2 (c + r cos(b - phi)); solve for the flexion b.
   const float k = std::clamp((0.5f * (distance * distance - lsq) - g.c) / g.r, -1.0f, 1.0f);
-  const float bend = std::clamp(g.phi + std::acos(k), 0.0f, 2.4f);
+  const float bend = std::clamp(std::max(g.phi + std::acos(k), min_bend), 0.0f, 2.4f);
   const Eigen::Quaternionf knee_q = RotX(bend);
   const Eigen::Vector3f leg_local = g.thigh + knee_q * g.shin;  // hip -> ankle, hip frame
   const Eigen::Vector3f dir = distance > 1e-6f ? Eigen::Vector3f(d / distance)

@@ -23,11 +23,14 @@ float LegReach(const Subject& subject, int hip);
 // foot's global orientation is `foot_rotation`. pose->local[0] and pose->pelvis must
 // already hold the root. If the target is out of reach the leg straightens towards it
 // (the ankle then falls short); if too close, the knee bends at most 2.4 rad.
+// `min_bend` (radians, in [0, 2.4]) is a lower bound on the knee flexion: a swing leg
+// uses it to fold smoothly, the ankle then stopping short of the target on the line from
+// the hip to it (nearer the hip, so higher above the ground under it).
 // Returns the distance in metres by which the ankle misses the target (0 when reached).
 // hip: kLHip or kRHip.
 float SolveLegIk(const Subject& subject, int hip, const Eigen::Vector3f& ankle_target,
                  const Eigen::Quaternionf& foot_rotation, const Eigen::Vector3f& pole,
-                 FramePose* pose);
+                 FramePose* pose, float min_bend = 0.0f);
 
 }  // namespace motion_internal
 }  // namespace smd
