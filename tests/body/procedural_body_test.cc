@@ -1,4 +1,5 @@
 #include "core/body/procedural_body.h"
+#include "tests/testing/procedural_bodies.h"
 
 #include <algorithm>
 #include <array>
@@ -17,15 +18,7 @@
 namespace smd {
 namespace {
 
-// Building takes a fraction of a second; share one body across the suite.
-const BodyModel& Body() {
-  static const BodyModel* body = [] {
-    auto built = BuildProceduralBody();
-    EXPECT_TRUE(built.ok()) << built.status();
-    return new BodyModel(built.ok() ? std::move(*built) : BodyModel{});
-  }();
-  return *body;
-}
+const BodyModel& Body() { return testing::SharedProceduralBody(); }
 
 Vertices Shaped(const BodyModel& body, int component, float value) {
   Vertices v = body.v_template;

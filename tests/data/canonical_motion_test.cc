@@ -4,6 +4,7 @@
 
 #include "core/body/body_forward.h"
 #include "core/body/procedural_body.h"
+#include "tests/testing/procedural_bodies.h"
 #include "core/spectral/spectral_basis.h"
 #include "tests/data/sine_motion.h"
 #include "tests/testing/synthetic_body.h"
@@ -11,15 +12,8 @@
 namespace smd {
 namespace {
 
-// The procedural body at its smallest resolution (about 2,000 vertices), built once.
-const BodyModel& SmallBody() {
-  static const BodyModel* body = [] {
-    absl::StatusOr<BodyModel> b = BuildProceduralBody({.target_vertices = 2000});
-    EXPECT_TRUE(b.ok()) << b.status();
-    return new BodyModel(std::move(b).value());
-  }();
-  return *body;
-}
+// The procedural body at its smallest resolution (about 2,000 vertices).
+const BodyModel& SmallBody() { return testing::SharedProceduralBody(/*target_vertices=*/2000); }
 
 float MaxAbsDiff(const FrameBatch& a, const FrameBatch& b) {
   return (a - b).cwiseAbs().maxCoeff();

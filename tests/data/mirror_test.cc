@@ -5,19 +5,14 @@
 #include "core/body/body_forward.h"
 #include "core/body/poses.h"
 #include "core/body/procedural_body.h"
+#include "tests/testing/procedural_bodies.h"
 #include "tests/data/sine_motion.h"
 
 namespace smd {
 namespace {
 
-const BodyModel& SmallBody() {
-  static const BodyModel* body = [] {
-    absl::StatusOr<BodyModel> b = BuildProceduralBody({.target_vertices = 2000});
-    EXPECT_TRUE(b.ok()) << b.status();
-    return new BodyModel(std::move(b).value());
-  }();
-  return *body;
-}
+// The procedural body at its smallest resolution (about 2,000 vertices).
+const BodyModel& SmallBody() { return testing::SharedProceduralBody(/*target_vertices=*/2000); }
 
 TEST(Mirror, FramesTwiceIsExactlyTheOriginal) {
   const BodyModel& body = SmallBody();
