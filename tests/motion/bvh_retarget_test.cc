@@ -319,6 +319,7 @@ TEST(MotionDescriptions, ParsesTsvAndLabelsActions) {
 struct ClipCheck {
   float height = 0;         // median over frames: top of the head to the lowest vertex, m
   float lowest_p10 = 0;     // 10th percentile of the per-frame lowest vertex, m
+  float lowest_median = 0;  // median of the per-frame lowest vertex, m
   bool finite = true;
 };
 
@@ -351,6 +352,7 @@ ClipCheck CheckClip(const BodyModelTensors& tensors, const MotionClip& clip,
   }
   check.height = Percentile(heights, 0.5);
   check.lowest_p10 = Percentile(lowest, 0.1);
+  check.lowest_median = Percentile(lowest, 0.5);
   return check;
 }
 
@@ -415,16 +417,29 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
     const bool known_low = path.find("09_10.bvh") != std::string::npos;
     EXPECT_GE(check.height, known_low ? 1.0f : 1.4f) << path;
     EXPECT_LE(check.height, 2.1f) << path;
-    EXPECT_GE(check.lowest_p10, -0.02f) << path;
-    EXPECT_LE(check.lowest_p10, 0.02f) << path;
+    // RetargetBvh grounds the 10th percentile of the lowest vertex at y = 0, so that
+    // percentile is ~0 by construction. The independent property is the median lowest
+    // vertex: the feet should touch the ground in most frames. Measured today it is
+    // 2-5.6 cm on flat-ground clips, i.e. the retargeted feet float by a few cm for much
+    // of each gait cycle: a KNOWN DEFECT (issue 4 asks for 2 cm; no foot-contact
+    // correction yet). The bound pins today's state so it cannot get worse. 03_01/03_02
+    // walk on raised uneven terrain (their ground is not y = 0) and 09_10 is the
+    // unexplained crouched run above.
+    EXPECT_NEAR(check.lowest_p10, 0.0f, 0.005f) << path;
+    const bool off_flat_ground = known_low || path.find("03_01.bvh") != std::string::npos ||
+                                 path.find("03_02.bvh") != std::string::npos;
+    if (!off_flat_ground) {
+      EXPECT_GE(check.lowest_median, -0.02f) << path;
+      EXPECT_LE(check.lowest_median, 0.06f) << path;
+    }
     min_height = std::min(min_height, check.height);
     max_height = std::max(max_height, check.height);
-    worst_ground = std::max(worst_ground, std::abs(check.lowest_p10));
+    worst_ground = std::max(worst_ground, std::abs(check.lowest_median));
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("[%s] %zu clips, %d frames at 20 fps in %.2f s (incl. checks); height %.3f..%.3f m;"
-              " worst |p10 lowest vertex| %.4f m\n",
+              " worst |median lowest vertex| %.4f m\n",
               body.id.c_str(), paths.size(), frames, seconds, min_height, max_height, worst_ground);
   // Captions: ImportBvhFile attaches the TSV's description and action.
   absl::StatusOr<MotionClip> one =
