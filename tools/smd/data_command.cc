@@ -34,15 +34,10 @@ struct DataArgs {
   // build
   std::string source = "procedural";
   std::string out;
-  int k = 256;
-  double fps = 20;
-  int window = 120;
-  int stride = 60;
+  // --k, --fps, --window, --stride, --seed, --mirror, --threads bind straight to these.
+  DatasetBuildOptions build;
   int clips = 0;
   int subjects = 100;
-  uint64_t seed = 0;
-  bool mirror = false;
-  int threads = 2;
   std::string body;
   std::string bvh_dir, descriptions, mapping;
   std::string amass_dir, smpl_model;
@@ -80,7 +75,7 @@ absl::StatusOr<SpectralBasis> LoadBasis(const BodyModel& body, int k, const std:
 absl::Status RunBuild(const DataArgs& args) {
   if (args.out.empty()) return absl::InvalidArgumentError("--out DIR is required");
   SMD_ASSIGN_OR_RETURN(BodyModel body, LoadBody(args));
-  SMD_ASSIGN_OR_RETURN(SpectralBasis basis, LoadBasis(body, args.k, args.cache_dir));
+  SMD_ASSIGN_OR_RETURN(SpectralBasis basis, LoadBasis(body, args.build.k, args.cache_dir));
 
   std::unique_ptr<MotionSource> source;
   if (args.source == "procedural") {
@@ -89,8 +84,8 @@ absl::Status RunBuild(const DataArgs& args) {
     // --clips N: the fewest clips per (subject, action) that reach N in total.
     const int per = args.subjects * kNumActions;
     o.clips_per_action = args.clips > 0 ? std::max(1, (args.clips + per - 1) / per) : 3;
-    o.seed = args.seed;
-    o.fps = args.fps;
+    o.seed = args.build.seed;
+    o.fps = args.build.fps;
     source = std::make_unique<ProceduralMotionSource>(body, o);
   } else if (args.source == "bvh") {
     if (args.bvh_dir.empty() || args.mapping.empty()) {
@@ -98,30 +93,23 @@ absl::Status RunBuild(const DataArgs& args) {
     }
     SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(args.mapping));
     RetargetOptions o;
-    o.fps = args.fps;
+    o.fps = args.build.fps;
     o.drop_first_frame = true;  // the CMU conversions start with a T-pose frame
     SMD_ASSIGN_OR_RETURN(source, BvhDirectorySource::Create(body, args.bvh_dir, std::move(mapping),
                                                             args.descriptions, o));
   } else {
     if (args.amass_dir.empty()) return absl::InvalidArgumentError("--source amass needs --amass-dir");
     AmassOptions o;
-    o.fps = args.fps;
+    o.fps = args.build.fps;
     SMD_ASSIGN_OR_RETURN(source, AmassDirectorySource::Create(body, args.amass_dir, o));
   }
   spdlog::info("source {}: {} clips", source->name(), source->num_clips());
 
-  DatasetBuildOptions options;
+  DatasetBuildOptions options = args.build;
   options.out_dir = args.out;
-  options.k = args.k;
-  options.fps = args.fps;
-  options.window = args.window;
-  options.stride = args.stride;
-  options.mirror = args.mirror;
-  options.num_threads = args.threads;
-  options.seed = args.seed;
   options.progress = !args.no_progress;
   // Parallelism comes from the clip workers; LibTorch's own pool would oversubscribe.
-  if (args.threads > 1) at::set_num_threads(1);
+  if (options.num_threads > 1) at::set_num_threads(1);
   SMD_ASSIGN_OR_RETURN(DatasetBuildReport r, BuildDataset(body, basis, *source, options));
   std::printf("dataset: %s\n", args.out.c_str());
   std::printf("clips: %lld read, %lld used, %lld dropped (< 1 s)\n",
@@ -229,16 +217,16 @@ void AddDataCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"procedural", "bvh", "amass"}))
       ->capture_default_str();
   build->add_option("--out", args->out, "output directory")->required();
-  build->add_option("--k", args->k, "spectral coefficients")->capture_default_str();
-  build->add_option("--fps", args->fps, "frame rate clips are resampled to")->capture_default_str();
-  build->add_option("--window", args->window, "frames per sample")->capture_default_str();
-  build->add_option("--stride", args->stride, "frames between windows")->capture_default_str();
+  build->add_option("--k", args->build.k, "spectral coefficients")->capture_default_str();
+  build->add_option("--fps", args->build.fps, "frame rate clips are resampled to")->capture_default_str();
+  build->add_option("--window", args->build.window, "frames per sample")->capture_default_str();
+  build->add_option("--stride", args->build.stride, "frames between windows")->capture_default_str();
   build->add_option("--clips", args->clips,
                     "procedural: at least this many clips (default 3 per subject and action)");
   build->add_option("--subjects", args->subjects, "procedural: bodies")->capture_default_str();
-  build->add_option("--seed", args->seed, "procedural: seed")->capture_default_str();
-  build->add_flag("--mirror", args->mirror, "add mirrored subjects (<id>~m)");
-  build->add_option("--threads", args->threads, "worker threads")->capture_default_str();
+  build->add_option("--seed", args->build.seed, "procedural: seed")->capture_default_str();
+  build->add_flag("--mirror", args->build.mirror, "add mirrored subjects (<id>~m)");
+  build->add_option("--threads", args->build.num_threads, "worker threads")->capture_default_str();
   build->add_option("--body", args->body, "body model (.smdbody); default: the procedural body");
   build->add_option("--bvh-dir", args->bvh_dir, "bvh: directory of .bvh files");
   build->add_option("--descriptions", args->descriptions, "bvh: clip descriptions TSV");
