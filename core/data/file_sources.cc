@@ -1,5 +1,7 @@
 #include "core/data/file_sources.h"
 
+#include "core/motion/bvh.h"
+
 #include <algorithm>
 #include <filesystem>
 
@@ -27,10 +29,11 @@ std::vector<std::string> ListFiles(const std::string& directory, absl::string_vi
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<BvhDirectorySource>> BvhDirectorySource::Create(
-    const BodyModel& body, const std::string& directory, JointMapping mapping,
+    const BodyModel& body, const std::string& directory, std::vector<JointMapping> mappings,
     const std::string& descriptions_path, RetargetOptions options) {
+  if (mappings.empty()) return absl::InvalidArgumentError("bvh source: no joint mapping given");
   std::unique_ptr<BvhDirectorySource> source(
-      new BvhDirectorySource(body, std::move(mapping), std::move(options)));
+      new BvhDirectorySource(body, std::move(mappings), std::move(options)));
   source->files_ = ListFiles(directory, ".bvh");
   if (source->files_.empty()) {
     return absl::NotFoundError(absl::StrCat(directory, ": no .bvh files"));
@@ -45,7 +48,15 @@ absl::StatusOr<MotionClip> BvhDirectorySource::Clip(int64_t index) const {
   if (index < 0 || index >= num_clips()) {
     return absl::OutOfRangeError(absl::StrCat("bvh clip ", index, " of ", num_clips()));
   }
-  return ImportBvhFile(files_[static_cast<size_t>(index)], body_, mapping_, options_,
+  const std::string& path = files_[static_cast<size_t>(index)];
+  // The skeleton decides the mapping; parsing twice (here and in ImportBvhFile) costs
+  // milliseconds against the retargeting and posing that follow.
+  SMD_ASSIGN_OR_RETURN(BvhMotion bvh, ReadBvh(path));
+  absl::StatusOr<const JointMapping*> mapping = ChooseJointMapping(mappings_, bvh, body_);
+  if (!mapping.ok()) {
+    return absl::Status(mapping.status().code(), absl::StrCat(path, ": ", mapping.status().message()));
+  }
+  return ImportBvhFile(path, body_, **mapping, options_,
                        descriptions_.empty() ? nullptr : &descriptions_);
 }
 

@@ -25,14 +25,16 @@
 
 namespace smd {
 
-// Every *.bvh under `directory` (recursively). Captions and actions from the descriptions
-// TSV when one is given (ImportBvhFile). `body` must outlive the source.
+// Every *.bvh under `directory` (recursively). Each clip is retargeted with the first of
+// `mappings` that resolves against its skeleton (ChooseJointMapping), so one folder may
+// mix skeletons (the CMU clips: Daz-style and ASF-style). Captions and actions from the
+// descriptions TSV when one is given (ImportBvhFile). `body` must outlive the source.
 class BvhDirectorySource : public MotionSource {
  public:
   // NOT_FOUND if the directory has no .bvh file or the descriptions file is missing;
   // INVALID_ARGUMENT for a malformed descriptions file.
   static absl::StatusOr<std::unique_ptr<BvhDirectorySource>> Create(
-      const BodyModel& body, const std::string& directory, JointMapping mapping,
+      const BodyModel& body, const std::string& directory, std::vector<JointMapping> mappings,
       const std::string& descriptions_path, RetargetOptions options);
 
   std::string name() const override { return "bvh"; }
@@ -40,12 +42,13 @@ class BvhDirectorySource : public MotionSource {
   absl::StatusOr<MotionClip> Clip(int64_t index) const override;
 
  private:
-  BvhDirectorySource(const BodyModel& body, JointMapping mapping, RetargetOptions options)
-      : body_(body), mapping_(std::move(mapping)), options_(std::move(options)) {}
+  BvhDirectorySource(const BodyModel& body, std::vector<JointMapping> mappings,
+                     RetargetOptions options)
+      : body_(body), mappings_(std::move(mappings)), options_(std::move(options)) {}
 
   // Constant after construction.
   const BodyModel& body_;
-  const JointMapping mapping_;
+  const std::vector<JointMapping> mappings_;
   const RetargetOptions options_;
   std::vector<std::string> files_;
   std::map<std::string, std::string> descriptions_;

@@ -39,7 +39,8 @@ struct DataArgs {
   int clips = 0;
   int subjects = 100;
   std::string body;
-  std::string bvh_dir, descriptions, mapping;
+  std::string bvh_dir, descriptions;
+  std::vector<std::string> mappings;
   std::string amass_dir, smpl_model;
   std::string cache_dir;
   bool no_progress = false;
@@ -88,14 +89,18 @@ absl::Status RunBuild(const DataArgs& args) {
     o.fps = args.build.fps;
     source = std::make_unique<ProceduralMotionSource>(body, o);
   } else if (args.source == "bvh") {
-    if (args.bvh_dir.empty() || args.mapping.empty()) {
+    if (args.bvh_dir.empty() || args.mappings.empty()) {
       return absl::InvalidArgumentError("--source bvh needs --bvh-dir DIR and --mapping FILE.json");
     }
-    SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(args.mapping));
+    std::vector<JointMapping> mappings;
+    for (const std::string& file : args.mappings) {
+      SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(file));
+      mappings.push_back(std::move(mapping));
+    }
     RetargetOptions o;
     o.fps = args.build.fps;
     o.drop_first_frame = true;  // the CMU conversions start with a T-pose frame
-    SMD_ASSIGN_OR_RETURN(source, BvhDirectorySource::Create(body, args.bvh_dir, std::move(mapping),
+    SMD_ASSIGN_OR_RETURN(source, BvhDirectorySource::Create(body, args.bvh_dir, std::move(mappings),
                                                             args.descriptions, o));
   } else {
     if (args.amass_dir.empty()) return absl::InvalidArgumentError("--source amass needs --amass-dir");
@@ -230,7 +235,9 @@ void AddDataCommand(CLI::App& app, int* exit_code) {
   build->add_option("--body", args->body, "body model (.smdbody); default: the procedural body");
   build->add_option("--bvh-dir", args->bvh_dir, "bvh: directory of .bvh files");
   build->add_option("--descriptions", args->descriptions, "bvh: clip descriptions TSV");
-  build->add_option("--mapping", args->mapping, "bvh: joint mapping JSON");
+  build->add_option("--mapping", args->mappings,
+                    "bvh: joint mapping JSON; repeat for folders mixing skeletons (the first "
+                    "that fits each clip is used)");
   build->add_option("--amass-dir", args->amass_dir, "amass: directory of AMASS .npz files");
   build->add_option("--smpl-model", args->smpl_model, "amass: SMPL/SMPL-H model .npz");
   build->add_option("--cache", args->cache_dir, "basis cache directory")->capture_default_str();
