@@ -116,12 +116,7 @@ class GaitPlanner {
   // The foot flat at `print` rotated by `pitch` about the ball of the foot (on the ground).
   void RollAboutBall(int k, const Footprint& print, float pitch, Eigen::Vector3f* ankle,
                      Eigen::Quaternionf* rotation) const {
-    const int ankle_joint = kLAnkle + k, ball_joint = kLFoot + k;
-    const Eigen::Quaternionf yaw = RotY(print.yaw);
-    Eigen::Vector3f pivot = print.ankle + yaw * (s_.rest[ball_joint] - s_.rest[ankle_joint]);
-    pivot.y() = 0.0f;
-    *rotation = yaw * RotX(pitch);
-    *ankle = pivot + (*rotation * yaw.conjugate()) * (print.ankle - pivot);
+    RollFootAboutBall(s_, k, print.ankle, print.yaw, pitch, ankle, rotation);
   }
 
   FootTarget Evaluate(int k, float t) const {

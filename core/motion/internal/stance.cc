@@ -31,6 +31,24 @@ void PlantFeet(const Subject& s, const StanceFeet& feet, FramePose* pose) {
   }
 }
 
+void RollFootAboutBall(const Subject& s, int k, const Eigen::Vector3f& flat_ankle, float yaw,
+                       float pitch, Eigen::Vector3f* ankle, Eigen::Quaternionf* rotation) {
+  const Eigen::Quaternionf heading = RotY(yaw);
+  Eigen::Vector3f pivot = flat_ankle + heading * (s.rest[kLFoot + k] - s.rest[kLAnkle + k]);
+  pivot.y() = 0.0f;
+  *rotation = heading * RotX(pitch);
+  *ankle = pivot + (*rotation * heading.conjugate()) * (flat_ankle - pivot);
+}
+
+float HeelRisePitch(const Subject& s, int k, float rise, float max_pitch) {
+  // Rolling by p about the ball, a distance `lever` in front of the ankle, lifts the ankle
+  // by at most lever * p; so p = rise / lever is the most a rise needs, and
+  // max_pitch * (1 - exp(-x / max_pitch)) <= x saturates it smoothly.
+  const Eigen::Vector3f ball = s.rest[kLFoot + k] - s.rest[kLAnkle + k];
+  const float lever = std::max(0.05f, std::hypot(ball.x(), ball.z()));
+  return max_pitch * (1.0f - std::exp(-std::max(rise, 0.0f) / (lever * max_pitch)));
+}
+
 float ReachableHeight(const Subject& s, int hip, const Eigen::Vector3f& pelvis_xz,
                       const Eigen::Quaternionf& root, const Eigen::Vector3f& ankle,
                       float extension) {

@@ -30,6 +30,18 @@ StanceFeet MakeStanceFeet(const Subject& s, const Eigen::Vector3f& origin, float
 // IK for both legs onto the flat feet, knees towards the feet's heading.
 void PlantFeet(const Subject& s, const StanceFeet& feet, FramePose* pose);
 
+// The foot of side k (0 left, 1 right) standing flat with its ankle at `flat_ankle`
+// (world) and heading `yaw`, rolled by `pitch` (radians, + lifts the heel) about the ball
+// of the foot on the ground: the ankle's new position and the foot's global rotation.
+void RollFootAboutBall(const Subject& s, int k, const Eigen::Vector3f& flat_ankle, float yaw,
+                       float pitch, Eigen::Vector3f* ankle, Eigen::Quaternionf* rotation);
+
+// A heel-rise pitch (radians, in [0, max_pitch)) for lifting the ankle of side k by
+// `rise` metres (>= 0), smooth in `rise`: about what RollFootAboutBall needs to lift the
+// ankle that much, never more (so the ball stays on or just above the ground), and
+// saturating smoothly at max_pitch when the rise is more than a roll can give.
+float HeelRisePitch(const Subject& s, int k, float rise, float max_pitch);
+
 // Highest pelvis height at which hip `hip` reaches `ankle` at `extension` of full reach,
 // with the pelvis at `pelvis_xz` (its y ignored) rotated by `root`.
 float ReachableHeight(const Subject& s, int hip, const Eigen::Vector3f& pelvis_xz,
