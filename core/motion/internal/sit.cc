@@ -50,8 +50,12 @@ PoseTrack GenerateSit(const GeneratorInput& in) {
       lean += 0.6f * v.amplitude * Window(up_start, up_end, 0.5f * t_up, t);
     }
     FramePose pose = standing;
-    pose.local[kPelvis] = RotY(yaw) * RotX(lean - 0.1f * down_w);
+    // The pelvis takes under half the lean, the spine the rest: the root's axis-angle
+    // holds the heading too, and at headings near pi a pelvis pitch p gives it a Z
+    // component of about pi sin(p / 2), which leaves the root's +-0.6 limit above 0.38.
+    pose.local[kPelvis] = RotY(yaw) * RotX(0.45f * lean - 0.1f * down_w);
     pose.local[kSpine1] = RotX(0.3f * lean + 0.08f * down_w);
+    pose.local[kSpine2] = RotX(0.3f * lean);
     pose.local[kSpine3] = RotX(0.2f * lean);
     pose.local[kNeck] = RotX(-0.4f * lean);
     pose.pelvis = Eigen::Vector3f(0, y0 + (y_seat - y0) * down_w, 0) - forward * back * back_w;
