@@ -15,8 +15,9 @@ PoseTrack GenerateJumpingJacks(const GeneratorInput& in) {
   const MotionVariation& v = in.variation;
   const float scale = s.leg_length / kReferenceLegLength;
   // A full jack (out and back) takes ~1 s for the reference adult, scaling like a
-  // pendulum (sqrt of leg length) and slower for heavier bodies.
-  const float period = std::clamp(1.0f * std::sqrt(scale) / (v.speed * s.mass_factor), 0.7f, 1.6f);
+  // pendulum (sqrt of leg length) and slower for heavier bodies. At least 0.8 s: the arms
+  // sweep 2.45 rad in half a period, which at 20 fps keeps them under 0.5 rad per frame.
+  const float period = std::clamp(1.0f * std::sqrt(scale) / (v.speed * s.mass_factor), 0.8f, 1.6f);
   const float t_ground = 0.3f * period, t_flight = 0.2f * period;
   const int reps = std::max(1, std::min(v.repetitions,
                                         static_cast<int>((in.duration() - 0.4f) / period)));
@@ -25,7 +26,10 @@ PoseTrack GenerateJumpingJacks(const GeneratorInput& in) {
   const float yaw = v.initial_heading;
 
   const FramePose standing = StandingPose(s);
-  const float y_together = standing.pelvis.y() - 0.01f;
+  // Knees a little bent on the ground (~0.5 rad) rather than nearly straight: the hips
+  // land at ~1 m/s, and near full extension the knee angle is so sensitive to the hip
+  // height (d ~ cos(bend / 2)) that landing there snapped the knees.
+  const float y_together = standing.pelvis.y() - 0.03f * scale;
   const StanceFeet apart_feet = MakeStanceFeet(s, Eigen::Vector3f::Zero(), yaw, spread);
   const float y_apart = std::min(
       y_together, ReachableHeight(s, kLHip, Eigen::Vector3f::Zero(), RotY(yaw),
@@ -33,7 +37,11 @@ PoseTrack GenerateJumpingJacks(const GeneratorInput& in) {
   // Ground phases alternate together (even) / apart (odd); flights are parabolas between
   // their heights, so the Hermite knots carry the ballistic velocities.
   const int phases = 2 * reps + 1;
-  KnotCurve height, openness;
+  // The feet open and close in flight (openness); the arms travel over the whole ground
+  // phase and flight between the middles of two ground phases (arm_open). Moving the
+  // arms only in flight (0.14-0.32 s) swung the shoulders by 2.45 rad in 3-6 frames, up
+  // to 0.8 rad per frame.
+  KnotCurve height, openness, arm_open;
   std::vector<float> flight_start;
   float t = lead;
   height.Add(0, y_together);
@@ -45,6 +53,7 @@ PoseTrack GenerateJumpingJacks(const GeneratorInput& in) {
     const float dip = 0.03f * scale;
     height.Add(t, y, v_in);
     openness.Add(t, apart ? 1.0f : 0.0f);
+    arm_open.Add(t + 0.5f * t_ground, apart ? 1.0f : 0.0f);
     if (p + 1 == phases) {
       height.Add(t + t_ground, y, 0);
       break;
@@ -73,13 +82,17 @@ PoseTrack GenerateJumpingJacks(const GeneratorInput& in) {
       if (tf > t0 && tf < t0 + t_flight) {
         track.grounded[f] = 0;
         const float lift = 0.04f * scale * LiftProfile((tf - t0) / t_flight);
-        const float rise = pose.pelvis.y() - (open > 0.5f ? y_together : y_apart);
-        for (int k = 0; k < 2; ++k) feet.ankle[k].y() += std::max(0.0f, rise) * 0.5f + lift;
+        // Rise above the ground height blended as the feet open (smooth in time; picking
+        // one end's height by `open > 0.5` jumped mid-flight).
+        const float rise = pose.pelvis.y() - (y_together + (y_apart - y_together) * open);
+        // No max(0, rise): its kink at takeoff started the knees folding at full rate.
+        for (int k = 0; k < 2; ++k) feet.ankle[k].y() += 0.5f * rise + lift;
       }
     }
     PlantFeet(s, feet, &pose);
     // Arms from hanging (raise 0) to overhead (raise 2.45) with the legs.
-    for (int k = 0; k < 2; ++k) SetArm(k, 0.0f, 2.45f * open, 0.0f, 0.15f + 0.2f * open, &pose);
+    const float arms = arm_open.At(tf);
+    for (int k = 0; k < 2; ++k) SetArm(k, 0.0f, 2.45f * arms, 0.0f, 0.15f + 0.2f * arms, &pose);
     track.frames[f] = pose;
   }
   return track;
