@@ -22,6 +22,9 @@ float Stroke(float u, float duty, float a) {
   return Hermite(-a, slope, a, slope, 1 - duty, u - duty);
 }
 
+// rad: shins above the horizontal, rising from the knee towards the ankle.
+constexpr float kShinRise = 0.15f;
+
 }  // namespace
 
 PoseTrack GenerateCrawl(const GeneratorInput& in) {
@@ -35,7 +38,9 @@ PoseTrack GenerateCrawl(const GeneratorInput& in) {
 
   // Trunk pitch so that straight arms and vertical thighs both reach the ground:
   // shoulder height - hip height = trunk length * cos(pitch).
-  const float arm = s.arm_length + 0.1f;    // shoulder to palm contact
+  // Shoulder to the palm's lowest point; measured on the procedural body, so that after
+  // grounding both the hands and the fronts of the knees touch the ground.
+  const float arm = s.arm_length + 0.133f;
   const float thigh = s.thigh + 0.06f;      // hip to the front of the knee
   const float trunk = s.rest[kLShoulder].y() - s.rest[kLHip].y();
   const float pitch = std::acos(std::clamp((arm - thigh) / trunk, 0.05f, 0.8f));
@@ -67,8 +72,12 @@ PoseTrack GenerateCrawl(const GeneratorInput& in) {
       // Thigh vertical (hip flexion equal to the trunk pitch) plus the stroke (+X is back).
       const float stroke = ratio * Stroke(leg_u, duty, leg_amp);
       pose.local[kLHip + k] = RotZ(side * 0.3f * ratio * leg_swing) * RotX(-pitch - stroke);
-      pose.local[kLKnee + k] = RotX(0.5f * kPi - 0.35f);   // shins rise slightly backwards
-      pose.local[kLAnkle + k] = RotX(0.7f);                 // feet point back, toes up
+      // Shins rise slightly backwards from the knee, so the front of the knee is the
+      // lowest point of the leg (a knee flexion below pi/2 pointed the shins down and
+      // put the toes lowest: grounding then left the knees and hands in the air). The
+      // feet are pointed (ankle near its plantarflexion limit) to trail the shins.
+      pose.local[kLKnee + k] = RotX(0.5f * kPi + kShinRise);
+      pose.local[kLAnkle + k] = RotX(0.85f);
       const float reach = ratio * Stroke(arm_u, duty, arm_amp);
       SetArm(k, pitch + reach, 0.1f, 0.0f, 0.1f + 0.6f * ratio * arm_swing, &pose);
       pose.local[kLWrist + k] = RotZ(side * -0.2f);  // palms flatter on the ground
