@@ -162,7 +162,8 @@ absl::StatusOr<MotionClip> RetargetBvh(const BvhMotion& bvh, const BodyModel& bo
     clip.root_translation.row(f) = (hip * root_scale - target_rest[0]).cast<float>().transpose();
   }
 
-  double shift = 0;
+  double shift = 0, max_step = 0;
+  int contact_frames = 0;
   if (options.ground) {
     std::optional<BodyModelTensors> owned;
     const BodyModelTensors* tensors = options.body_tensors;
@@ -170,8 +171,16 @@ absl::StatusOr<MotionClip> RetargetBvh(const BvhMotion& bvh, const BodyModel& bo
       SMD_ASSIGN_OR_RETURN(owned, BodyModelTensors::Create(body, c10::Device(c10::kCPU)));
       tensors = &*owned;
     }
-    SMD_ASSIGN_OR_RETURN(const float s, GroundClip(*tensors, options.ground_percentile, &clip));
-    shift = s;
+    if (options.contact_grounding) {
+      SMD_ASSIGN_OR_RETURN(const ContactGroundingReport r,
+                           GroundClipAtContacts(*tensors, options.contact, &clip));
+      shift = r.mean_shift;
+      contact_frames = r.contact_frames;
+      max_step = r.max_step;
+    } else {
+      SMD_ASSIGN_OR_RETURN(const float s, GroundClip(*tensors, options.ground_percentile, &clip));
+      shift = s;
+    }
   }
   if (report != nullptr) {
     report->source_hip_height = source_hip;
@@ -179,6 +188,8 @@ absl::StatusOr<MotionClip> RetargetBvh(const BvhMotion& bvh, const BodyModel& bo
     report->metres_per_unit = metres_per_unit;
     report->root_scale = root_scale;
     report->ground_shift = shift;
+    report->contact_frames = contact_frames;
+    report->max_ground_step = max_step;
   }
   return clip;
 }

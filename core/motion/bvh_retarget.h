@@ -16,8 +16,14 @@
 // keep their parent's world rotation. SMPL local rotations are G(parent)^-1 G(j), as
 // axis-angle. The root follows the source root's position scaled to the target body (the
 // ratio of the two rest hip heights, measured from the root to the lowest mapped joint),
-// and the whole clip is shifted vertically so that its feet reach y = 0
-// (core/motion/clip_grounding.h).
+// and the root height is corrected per frame so that the feet reach y = 0 where they are
+// planted (GroundClipAtContacts, core/motion/clip_grounding.h). Why per frame: copying
+// rotations onto legs and feet proportioned differently from the performer's leaves the
+// stance foot a different height in each phase of the gait. Measured on the procedural
+// body: the lowest vertex is a toe in almost every frame (CMU's Daz skeleton has no toe
+// joint, so the body's toes follow the ankle rigidly) and its height spans 0-7 cm over a
+// walk cycle, so one constant shift grounded on the 10th percentile (the deepest toe
+// dips) left the median frame 2-5.6 cm in the air.
 #ifndef SMD_CORE_MOTION_BVH_RETARGET_H_
 #define SMD_CORE_MOTION_BVH_RETARGET_H_
 
@@ -29,6 +35,7 @@
 #include "core/body/body_forward.h"
 #include "core/body/body_model.h"
 #include "core/motion/bvh.h"
+#include "core/motion/clip_grounding.h"
 #include "core/motion/joint_mapping.h"
 #include "core/motion/motion_clip.h"
 
@@ -46,8 +53,14 @@ struct RetargetOptions {
   bool scale_root_to_body = true;
   std::vector<float> shape;  // [S'] target shape coefficients (S' <= S); empty: mean shape
   bool ground = true;        // shift the clip so its feet reach y = 0
-  // Of the per-frame lowest vertex; see GroundClip. 0.1: the CMU clips' per-frame lowest
-  // vertex spreads by 2-3 cm between the 10th and 20th percentile (retargeting error).
+  // true: per-frame root-height correction at detected foot contacts
+  // (GroundClipAtContacts with `contact`, whose ground_percentile is its provisional
+  // ground); false: one constant shift (GroundClip with ground_percentile).
+  bool contact_grounding = true;
+  ContactGroundingOptions contact;
+  // Of the per-frame lowest vertex, for the constant shift when contact_grounding is
+  // false; see GroundClip. 0.1: the CMU clips' per-frame lowest vertex spreads by 2-3 cm
+  // between the 10th and 20th percentile (retargeting error).
   double ground_percentile = 0.1;
   // The body's tensors for grounding (float32, CPU), to avoid re-creating them per clip;
   // null: created from `body`. Not owned; must outlive the call.
@@ -60,7 +73,9 @@ struct RetargetReport {
   double target_hip_height = 0;
   double metres_per_unit = 0;    // given or estimated
   double root_scale = 0;         // metres per source unit applied to the root path
-  double ground_shift = 0;       // subtracted from the root's y
+  double ground_shift = 0;       // subtracted from the root's y (mean over frames)
+  int contact_frames = 0;        // frames grounded at a foot contact (contact_grounding)
+  double max_ground_step = 0;    // largest frame-to-frame change of that shift
 };
 
 // Retargets `bvh` onto `body` (see the file comment). The clip has body.num_joints()

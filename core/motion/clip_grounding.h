@@ -1,11 +1,17 @@
 // Putting a motion clip's feet on the ground plane y = 0: per-frame lowest vertex of the
-// posed body, and a constant vertical shift of the root translation.
+// posed body, and either a constant vertical shift of the root translation (GroundClip)
+// or a per-frame one anchored at detected foot contacts (GroundClipAtContacts).
 //
 //   SMD_ASSIGN_OR_RETURN(BodyModelTensors tensors, BodyModelTensors::Create(body, torch::kCPU));
 //   SMD_ASSIGN_OR_RETURN(float shift, GroundClip(tensors, /*percentile=*/0.2, &clip));
+//   // or, for retargeted capture whose stance feet float or sink by a few cm:
+//   SMD_ASSIGN_OR_RETURN(ContactGroundingReport r,
+//                        GroundClipAtContacts(tensors, ContactGroundingOptions{}, &clip));
 //
 // A constant shift (not per frame) keeps jumps in the air and the vertical motion of the
-// root as it was captured.
+// root as it was captured, but cannot undo retargeting error that changes from frame to
+// frame (a body whose legs and feet are proportioned differently from the performer's
+// lifts its stance foot by a different amount in each phase of the gait).
 #ifndef SMD_CORE_MOTION_CLIP_GROUNDING_H_
 #define SMD_CORE_MOTION_CLIP_GROUNDING_H_
 
@@ -35,6 +41,65 @@ float Percentile(std::vector<float> values, double percentile);
 // LowestVertexPerFrame; clip is unchanged on failure.
 absl::StatusOr<float> GroundClip(const BodyModelTensors& body, double percentile,
                                  MotionClip* clip);
+
+// Per-frame lowest vertex of a posed clip and how fast that vertex moves.
+struct LowestVertexTrack {
+  std::vector<float> height;  // [F] y of the frame's lowest vertex, metres
+  // [F] 3-D speed (m/s) of that same vertex (by index), central difference over the
+  // neighbouring frames, one-sided at the clip's ends; 0 for a one-frame clip. A vertex
+  // of a planted foot is nearly still; a swinging or jumping foot's is not.
+  std::vector<float> speed;
+};
+
+// Poses every frame of `clip` on `body` (clip.shape as the shape) in batches of
+// `batch_frames` and tracks its lowest vertex. Errors as LowestVertexPerFrame; clip.fps
+// must be positive (INVALID_ARGUMENT otherwise).
+absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const BodyModelTensors& body,
+                                                    const MotionClip& clip,
+                                                    int batch_frames = 64);
+
+struct ContactGroundingOptions {
+  // A frame is in foot contact when its lowest vertex moves slower than this (m/s) ...
+  // 0.5: a planted foot's lowest vertex moves < 0.3 m/s in the retargeted CMU walks and
+  // runs (rolling heel to toe, small skating), a swinging foot 1-5 m/s.
+  double max_contact_speed = 0.5;
+  // ... and lies at most this far (metres) above the clip's provisional ground, the
+  // `ground_percentile` of the per-frame lowest vertex. 0.08: above the retargeting
+  // error (stance feet at 0-6 cm), below the feet's height at the top of a jump.
+  double max_contact_height = 0.08;
+  double ground_percentile = 0.1;  // the provisional ground; see GroundClip
+  // Contact runs shorter than this (seconds; at least one frame) are not anchors: one
+  // slow frame of a swinging foot near the ground must not pull the body down for a frame.
+  double min_contact_seconds = 0.1;
+  // Standard deviation (seconds) of the Gaussian that smooths the per-frame shift before
+  // the no-penetration lift. The raw shift follows the retargeting error, which changes
+  // by 4-7 cm within one 20 fps frame when the swing foot lands; unsmoothed, that is a
+  // visible bounce of the root (the no-penetration lift after it can still step). 0
+  // disables the smoothing.
+  double smoothing_seconds = 0.1;
+};
+
+struct ContactGroundingReport {
+  int contact_frames = 0;      // frames detected in contact (anchors)
+  float provisional_shift = 0;  // the constant shift GroundClip would have applied, metres
+  float mean_shift = 0;         // mean over frames of the shift subtracted from root y
+  float max_step = 0;           // largest change of that shift between frames, metres
+};
+
+// Shifts clip->root_translation's y per frame so that the body's lowest vertex is at
+// y = 0 in every contact frame (see ContactGroundingOptions), by the shift linearly
+// interpolated between the nearest contact frames elsewhere (held at the clip's ends), so
+// flight phases keep their captured vertical motion; that shift is smoothed over time
+// (smoothing_seconds), which leaves contact frames up to a few mm off the ground, and a
+// frame whose lowest vertex would then be below y = 0 is lifted onto it (no ground
+// penetration in any frame). With no
+// contact frame at all, the constant shift of GroundClip(options.ground_percentile) is
+// applied. Deterministic. Not yet smooth everywhere: where the lift follows a landing
+// foot the shift can change by several cm between frames (ContactGroundingReport::
+// max_step reports it); removing that needs leg IK rather than a root-only correction. Errors as TrackLowestVertex; clip is unchanged on failure.
+absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTensors& body,
+                                                            const ContactGroundingOptions& options,
+                                                            MotionClip* clip);
 
 }  // namespace smd
 

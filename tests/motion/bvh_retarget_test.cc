@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -235,6 +236,60 @@ TEST(BvhRetarget, ResamplesAndDropsTheFirstFrame) {
   EXPECT_NEAR(clip->num_frames(), 10, 1);
 }
 
+// A standing clip on the tiny body (T-pose, toes 0.02 m above the root's y) at 20 fps
+// whose root height is `root_y(t)`, t in seconds.
+MotionClip StandingClip(int frames, const std::function<double(double)>& root_y) {
+  MotionClip clip;
+  clip.fps = 20;
+  clip.joint_rotations = RowMatrixXf::Zero(frames, 3 * kSmplNumJoints);
+  clip.root_translation = RowMatrixXf::Zero(frames, 3);
+  for (int f = 0; f < frames; ++f) clip.root_translation(f, 1) = root_y(f / clip.fps);
+  return clip;
+}
+
+TEST(ClipGrounding, PlantedFeetAreGroundedInEveryFrame) {
+  // A slow 3 cm bob (0.19 m/s at most) while standing: the feet are planted, so each
+  // frame's lowest vertex is put on y = 0, not only the lowest frames.
+  MotionClip clip = StandingClip(40, [](double t) { return 0.1 + 0.03 * std::sin(2 * M_PI * t); });
+  absl::StatusOr<BodyModelTensors> tensors = BodyModelTensors::Create(TinySmplBody(), torch::kCPU);
+  ASSERT_TRUE(tensors.ok());
+  absl::StatusOr<ContactGroundingReport> report =
+      GroundClipAtContacts(*tensors, ContactGroundingOptions{}, &clip);
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_EQ(report->contact_frames, 40);
+  absl::StatusOr<std::vector<float>> lowest = LowestVertexPerFrame(*tensors, clip);
+  ASSERT_TRUE(lowest.ok());
+  // Within the smoothing's few mm (ContactGroundingOptions::smoothing_seconds).
+  for (float y : *lowest) EXPECT_NEAR(y, 0.0f, 0.01f);
+}
+
+TEST(ClipGrounding, JumpsStayInTheAirAndNothingSinks) {
+  // Standing 1 s, a 0.5 s jump 0.3 m high (parabola, up to 2.4 m/s), standing 1 s; the
+  // landing is 2 cm lower than the take-off (retargeting error).
+  auto root_y = [](double t) {
+    if (t < 1.0) return 0.0;
+    if (t < 1.5) return 0.3 * (1 - std::pow((t - 1.25) / 0.25, 2)) - 0.04 * (t - 1.0);
+    return -0.02;
+  };
+  MotionClip clip = StandingClip(50, root_y);
+  absl::StatusOr<BodyModelTensors> tensors = BodyModelTensors::Create(TinySmplBody(), torch::kCPU);
+  ASSERT_TRUE(tensors.ok());
+  absl::StatusOr<ContactGroundingReport> report =
+      GroundClipAtContacts(*tensors, ContactGroundingOptions{}, &clip);
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_LT(report->contact_frames, 50);
+  absl::StatusOr<std::vector<float>> lowest = LowestVertexPerFrame(*tensors, clip);
+  ASSERT_TRUE(lowest.ok());
+  for (int f = 0; f < 50; ++f) {
+    EXPECT_GE((*lowest)[f], -1e-5f) << f;
+    if (f < 20 || f >= 31) {
+      EXPECT_NEAR((*lowest)[f], 0.0f, 0.01f) << f;
+    }
+  }
+  EXPECT_GT((*lowest)[25], 0.25f);  // the top of the jump
+  EXPECT_LT(report->max_step, 0.01f);  // the 2 cm are spread over the flight, no pop
+}
+
 TEST(JointMapping, UnknownJointNamesAreClearErrors) {
   const BvhMotion skeleton = DazSkeleton();
   const BodyModel body = TinySmplBody();
@@ -320,6 +375,7 @@ struct ClipCheck {
   float height = 0;         // median over frames: top of the head to the lowest vertex, m
   float lowest_p10 = 0;     // 10th percentile of the per-frame lowest vertex, m
   float lowest_median = 0;  // median of the per-frame lowest vertex, m
+  float lowest_min = 0;     // lowest vertex over the whole clip, m
   bool finite = true;
 };
 
@@ -353,6 +409,7 @@ ClipCheck CheckClip(const BodyModelTensors& tensors, const MotionClip& clip,
   check.height = Percentile(heights, 0.5);
   check.lowest_p10 = Percentile(lowest, 0.1);
   check.lowest_median = Percentile(lowest, 0.5);
+  check.lowest_min = *std::min_element(lowest.begin(), lowest.end());
   return check;
 }
 
@@ -405,32 +462,52 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
     // The Daz-style conversion prepends a T-pose frame; the ASF-style clip does not.
     options.drop_first_frame = *mapping == &mappings[0];
     options.body_tensors = &*tensors;
-    absl::StatusOr<MotionClip> clip = RetargetBvh(*bvh, body, **mapping, options);
+    RetargetReport report;
+    absl::StatusOr<MotionClip> clip = RetargetBvh(*bvh, body, **mapping, options, &report);
     ASSERT_TRUE(clip.ok()) << path << ": " << clip.status();
     ASSERT_TRUE(ValidateMotionClip(*clip, body.num_joints()).ok()) << path;
     frames += clip->num_frames();
     const ClipCheck check = CheckClip(*tensors, *clip, head);
+    const std::string stem = std::filesystem::path(path).stem().string();
+    std::printf("[%s] %s height %.3f m, lowest vertex: median %+.4f p10 %+.4f min %+.4f m;"
+                " %d/%d contact frames, max ground step %.4f m\n",
+                body.id.c_str(), stem.c_str(), check.height, check.lowest_median,
+                check.lowest_p10, check.lowest_min, report.contact_frames, clip->num_frames(),
+                report.max_ground_step);
     EXPECT_TRUE(check.finite) << path;
-    // 09_10 ("run") measures 1.10 m (procedural) / 1.16 m (MakeHuman) at the median frame
-    // on both bodies alike: not yet explained (a crouched run, or a capture problem?), so
-    // it is held to a looser bound until it is investigated.
-    const bool known_low = path.find("09_10.bvh") != std::string::npos;
-    EXPECT_GE(check.height, known_low ? 1.0f : 1.4f) << path;
+    // 09_10 ("run") is a damaged capture, not a retarget error: in the BVH itself (forward
+    // kinematics of the source skeleton) the head is 0.86 m above the lowest foot at the
+    // median frame against 1.35-1.40 m in every other clip, the swing foot rises above the
+    // hip, the hip's forward speed jumps between 4 and 8 m/s and the T-pose frame sits 1 m
+    // below the motion. Its retarget faithfully measures 1.10 m (procedural) / 1.16 m
+    // (MakeHuman), so only its height bound is relaxed.
+    const bool damaged = stem == "09_10";
+    EXPECT_GE(check.height, damaged ? 1.0f : 1.4f) << path;
     EXPECT_LE(check.height, 2.1f) << path;
-    // RetargetBvh grounds the 10th percentile of the lowest vertex at y = 0, so that
-    // percentile is ~0 by construction. The independent property is the median lowest
-    // vertex: the feet should touch the ground in most frames. Measured today it is
-    // 2-5.6 cm on flat-ground clips, i.e. the retargeted feet float by a few cm for much
-    // of each gait cycle: a KNOWN DEFECT (issue 4 asks for 2 cm; no foot-contact
-    // correction yet). The bound pins today's state so it cannot get worse. 03_01/03_02
-    // walk on raised uneven terrain (their ground is not y = 0) and 09_10 is the
-    // unexplained crouched run above.
-    EXPECT_NEAR(check.lowest_p10, 0.0f, 0.005f) << path;
-    const bool off_flat_ground = known_low || path.find("03_01.bvh") != std::string::npos ||
-                                 path.find("03_02.bvh") != std::string::npos;
-    if (!off_flat_ground) {
-      EXPECT_GE(check.lowest_median, -0.02f) << path;
-      EXPECT_LE(check.lowest_median, 0.06f) << path;
+    // Contact grounding lifts any frame that would sink: no frame penetrates the ground
+    // (beyond float rounding).
+    EXPECT_GE(check.lowest_min, -1e-4f) << path;
+    // 09_10's damaged capture has no foot plant to ground on (no contact frame: its
+    // "stance" foot slides and its swing foot rises above the hip), so the ground checks
+    // below do not apply to it.
+    if (!damaged) {
+      // The feet touch the ground in most frames (issue 4: within 2 cm). 03_01 and 03_02
+      // are "walk on uneven terrain" (descriptions.tsv): the performer steps onto raised
+      // blocks, so their ground is not the plane y = 0 and the median says nothing.
+      const bool uneven_terrain = stem == "03_01" || stem == "03_02";
+      // KNOWN DEFECT: the runs 09_01-09_09 come out at 1.3-2.4 cm, because at 20 fps few
+      // of their short stance phases pass the contact test (2-8 of ~24 frames), so most
+      // frames are interpolated; they are held to 2.5 cm until contact detection in runs
+      // is improved.
+      const bool run = stem.rfind("09_", 0) == 0;
+      if (!uneven_terrain) {
+        EXPECT_NEAR(check.lowest_median, 0.0f, run ? 0.025f : 0.02f) << path;
+      }
+      // KNOWN DEFECT: the per-frame root correction still steps by 1-7 cm between 20 fps
+      // frames (12 cm on 08_07, an exaggerated stride), where it follows the
+      // no-penetration lift of a landing foot; a root-only correction cannot do better,
+      // that needs leg IK. Pinned so it cannot get worse.
+      EXPECT_LT(report.max_ground_step, 0.25) << path;
     }
     min_height = std::min(min_height, check.height);
     max_height = std::max(max_height, check.height);
