@@ -3,5 +3,8 @@ add_executable(smd
   smd/basis_command.cc
   smd/data_command.cc
   smd/body_command.cc
+  smd/dataset_body.cc
+  smd/train_command.cc
+  smd/generate_command.cc
 )
 target_link_libraries(smd PRIVATE smd_core CLI11::CLI11)

@@ -24,7 +24,8 @@ std::string FormatDuration(double seconds) {
 ProgressBar::ProgressBar(ProgressOptions options)
     : options_(std::move(options)),
       start_(std::chrono::steady_clock::now()),
-      terminal_(isatty(fileno(options_.stream != nullptr ? options_.stream : stderr)) != 0) {}
+      terminal_(isatty(fileno(options_.stream != nullptr ? options_.stream : stderr)) != 0),
+      done_(options_.start) {}
 
 ProgressBar::~ProgressBar() { Finish(); }
 
@@ -43,7 +44,7 @@ std::string ProgressBar::Line() const {
 }
 
 std::string ProgressBar::LineLocked(double elapsed) const {
-  const double rate = elapsed > 0 ? done_ / elapsed : 0.0;
+  const double rate = elapsed > 0 ? (done_ - options_.start) / elapsed : 0.0;
   std::string line = options_.label + " ";
   if (options_.total > 0) {
     const double fraction = std::clamp(static_cast<double>(done_) / options_.total, 0.0, 1.0);
@@ -61,7 +62,13 @@ std::string ProgressBar::LineLocked(double elapsed) const {
     line += absl::StrFormat("%d %s  %.1f %s/s  %s", done_, options_.unit, rate, options_.unit,
                             FormatDuration(elapsed));
   }
+  if (!detail_.empty()) line += "  " + detail_;
   return line;
+}
+
+void ProgressBar::SetDetail(std::string detail) {
+  std::lock_guard<std::mutex> lock(mu_);
+  detail_ = std::move(detail);
 }
 
 void ProgressBar::Add(int64_t count) {

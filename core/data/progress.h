@@ -27,6 +27,7 @@ struct ProgressOptions {
   bool enabled = true;
   double min_interval_s = 0.25;  // on a terminal; 40x this when not a terminal
   std::FILE* stream = nullptr;   // default stderr
+  int64_t start = 0;             // already done before this run (a resumed job): not in the rate
 };
 
 class ProgressBar {
@@ -37,6 +38,8 @@ class ProgressBar {
   ProgressBar& operator=(const ProgressBar&) = delete;
 
   void Add(int64_t count = 1);
+  // Text drawn after the counts, e.g. the current loss terms of a training run.
+  void SetDetail(std::string detail);
   // Draws the final state and a newline. Idempotent.
   void Finish();
 
@@ -57,6 +60,7 @@ class ProgressBar {
   int64_t done_ = 0;            // guarded by mu_
   double last_draw_ = -1e9;     // guarded by mu_
   bool finished_ = false;       // guarded by mu_
+  std::string detail_;          // guarded by mu_
 };
 
 // "1:02:03" or "2:03" for a duration in seconds; "?" if negative or not finite.

@@ -16,6 +16,8 @@ std::string DefaultCacheDirectory();
 void AddBasisCommand(CLI::App& app, int* exit_code);
 void AddDataCommand(CLI::App& app, int* exit_code);
 void AddBodyCommand(CLI::App& app, int* exit_code);
+void AddTrainCommands(CLI::App& app, int* exit_code);  // train-shape, train
+void AddGenerateCommand(CLI::App& app, int* exit_code);
 
 }  // namespace smd::tools
 

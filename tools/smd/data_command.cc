@@ -22,10 +22,10 @@
 #include "core/data/procedural_source.h"
 #include "core/data/sample_export.h"
 #include "core/motion/procedural_motion.h"
-#include "core/spectral/basis_cache.h"
 #include "core/util/status_macros.h"
 #include "spdlog/spdlog.h"
 #include "tools/smd/commands.h"
+#include "tools/smd/dataset_body.h"
 
 namespace smd::tools {
 namespace {
@@ -63,20 +63,10 @@ absl::StatusOr<BodyModel> LoadBody(const DataArgs& args) {
   return BuildProceduralBody();
 }
 
-absl::StatusOr<SpectralBasis> LoadBasis(const BodyModel& body, int k, const std::string& cache_dir) {
-  const BasisCache cache(cache_dir + "/basis");
-  bool from_cache = false;
-  SMD_ASSIGN_OR_RETURN(SpectralBasis basis,
-                       cache.GetOrCompute(body.TemplateMesh(), {.k = k}, &from_cache));
-  spdlog::info("basis k = {} for {} ({} vertices), {}", k, body.id, body.num_vertices(),
-               from_cache ? "from the cache" : "computed");
-  return basis;
-}
-
 absl::Status RunBuild(const DataArgs& args) {
   if (args.out.empty()) return absl::InvalidArgumentError("--out DIR is required");
   SMD_ASSIGN_OR_RETURN(BodyModel body, LoadBody(args));
-  SMD_ASSIGN_OR_RETURN(SpectralBasis basis, LoadBasis(body, args.build.k, args.cache_dir));
+  SMD_ASSIGN_OR_RETURN(SpectralBasis basis, LoadCachedBasis(body, args.build.k, args.cache_dir));
 
   std::unique_ptr<MotionSource> source;
   if (args.source == "procedural") {
@@ -175,16 +165,8 @@ absl::Status RunExport(DataArgs args) {
   if (args.out.empty()) return absl::InvalidArgumentError("--out DIR is required");
   SMD_ASSIGN_OR_RETURN(Dataset data, OpenDataset(args.dataset));
   const DatasetManifest& m = data.manifest();
-  if (m.source == "amass" && args.body.empty()) {
-    return absl::InvalidArgumentError("this dataset was built on an SMPL body: pass --body FILE");
-  }
-  SMD_ASSIGN_OR_RETURN(BodyModel body, LoadBody(args));
-  if (BodyModelHash(body) != m.body_model_hash) {
-    return absl::FailedPreconditionError(absl::StrFormat(
-        "the body %s (hash %016x) is not the dataset's %s (%016x): pass --body FILE",
-        body.id, BodyModelHash(body), m.body_model_id, m.body_model_hash));
-  }
-  SMD_ASSIGN_OR_RETURN(SpectralBasis basis, LoadBasis(body, m.k, args.cache_dir));
+  SMD_ASSIGN_OR_RETURN(BodyModel body, LoadDatasetBody(m, args.body));
+  SMD_ASSIGN_OR_RETURN(SpectralBasis basis, LoadCachedBasis(body, m.k, args.cache_dir));
   SampleRecord sample;
   if (!args.sample_id.empty()) {
     SMD_ASSIGN_OR_RETURN(sample, data.FindSample(args.sample_id));

@@ -1,0 +1,43 @@
+#include "core/diffusion/noise_schedule.h"
+
+#include <cmath>
+
+#include <torch/torch.h>
+
+#include "absl/strings/str_cat.h"
+
+namespace smd {
+
+absl::StatusOr<NoiseSchedule> NoiseSchedule::Cosine(int num_steps, double s) {
+  if (num_steps < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("diffusion steps must be at least 1, got ", num_steps));
+  }
+  if (!(s > 0)) return absl::InvalidArgumentError("cosine schedule offset s must be > 0");
+  auto f = [&](int t) {
+    const double c = std::cos((static_cast<double>(t) / num_steps + s) / (1 + s) * M_PI / 2);
+    return c * c;
+  };
+  std::vector<double> alpha_bar(num_steps + 1);
+  alpha_bar[0] = 1.0;
+  double previous = 1.0;  // f(t-1) / f(0), unclipped
+  for (int t = 1; t <= num_steps; ++t) {
+    const double current = f(t) / f(0);
+    const double beta = std::min(1.0 - current / previous, kMaxBeta);
+    alpha_bar[t] = alpha_bar[t - 1] * (1.0 - beta);
+    previous = current;
+  }
+  return NoiseSchedule(std::move(alpha_bar));
+}
+
+at::Tensor NoiseSchedule::QSample(const at::Tensor& x0, const at::Tensor& t,
+                                  const at::Tensor& noise) const {
+  const torch::Tensor table =
+      torch::tensor(alpha_bar_, torch::kFloat64).to(x0.device(), torch::kFloat32);
+  std::vector<int64_t> shape(x0.dim(), 1);
+  shape[0] = x0.size(0);
+  const torch::Tensor ab = table.index_select(0, t.to(x0.device())).view(shape);
+  return ab.sqrt() * x0 + (1 - ab).sqrt() * noise;
+}
+
+}  // namespace smd

@@ -1,0 +1,263 @@
+#include "core/model/model_bundle.h"
+
+#include <nlohmann/json.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "core/geometry/topology.h"
+#include "core/model/archive_file.h"
+#include "core/util/json_fields.h"
+#include "core/util/status_macros.h"
+#include "core/util/torch_status.h"
+
+namespace smd {
+namespace {
+
+std::string Hex(uint64_t v) { return absl::StrFormat("%016x", v); }
+
+absl::StatusOr<uint64_t> ParseHex(const nlohmann::json& j, const std::string& key,
+                                  const std::string& source) {
+  if (!j.contains(key) || !j[key].is_string()) {
+    return absl::DataLossError(absl::StrCat(source, ": metadata field \"", key, "\" is missing"));
+  }
+  return std::stoull(j[key].get<std::string>(), nullptr, 16);
+}
+
+template <typename M>
+void SaveModule(torch::serialize::OutputArchive& archive, const std::string& key, M& module) {
+  torch::serialize::OutputArchive sub;
+  module->save(sub);
+  archive.write(key, sub);
+}
+
+template <typename M>
+absl::Status LoadModule(torch::serialize::InputArchive& archive, const std::string& key,
+                        M& module, const std::string& source) {
+  torch::serialize::InputArchive sub;
+  if (!archive.try_read(key, sub)) {
+    return absl::DataLossError(absl::StrCat(source, ": the \"", key, "\" weights are missing"));
+  }
+  return TorchCall(absl::StrCat(source, ": loading the \"", key,
+                                "\" weights (do they match the stored config?)"),
+                   [&] { module->load(sub); });
+}
+
+absl::Status Expect(bool ok, const std::string& source, const std::string& what) {
+  if (ok) return absl::OkStatus();
+  return absl::DataLossError(absl::StrCat(source, ": ", what));
+}
+
+}  // namespace
+
+BundleBody BundleBody::FromBodyModel(const BodyModel& body) {
+  BundleBody b;
+  b.body_model_id = body.id;
+  b.topology_hash = TopologyHash(body.faces, body.num_vertices());
+  b.template_vertices =
+      torch::from_blob(const_cast<float*>(body.v_template.data()), {body.num_vertices(), 3},
+                       torch::kFloat32)
+          .clone();
+  b.faces = torch::from_blob(const_cast<int32_t*>(body.faces.data()),
+                             {static_cast<int64_t>(body.faces.rows()), 3}, torch::kInt32)
+                .to(torch::kInt64);
+  Eigen::MatrixXf dense = Eigen::MatrixXf(body.j_regressor);  // column-major [J, N]
+  b.joint_regressor = torch::from_blob(dense.data(), {dense.cols(), dense.rows()}, torch::kFloat32)
+                          .t()
+                          .contiguous();
+  b.parents = body.parents;
+  b.joint_names = body.joint_names;
+  return b;
+}
+
+Mesh BundleBody::TemplateMesh() const {
+  Mesh mesh;
+  torch::Tensor v = template_vertices.to(torch::kCPU).contiguous();
+  torch::Tensor f = faces.to(torch::kCPU).to(torch::kInt32).contiguous();
+  mesh.vertices = Eigen::Map<const Vertices>(v.data_ptr<float>(), v.size(0), 3);
+  mesh.faces = Eigen::Map<const Faces>(f.data_ptr<int32_t>(), f.size(0), 3);
+  return mesh;
+}
+
+torch::Tensor ShapeModel::Embed(const torch::Tensor& coefficients) {
+  torch::NoGradGuard no_grad;
+  return net->Encode((coefficients - mean) / std);
+}
+
+absl::Status SaveShapeModel(ShapeModel& model, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  nlohmann::json meta;
+  meta["config"] = nlohmann::json::parse(ShapeAutoencoderConfigToJson(model.config));
+  meta["body_model_id"] = model.body_model_id;
+  meta["topology_hash"] = Hex(model.topology_hash);
+  WriteString(archive, "meta", meta.dump(2));
+  archive.write("mean", model.mean.to(torch::kCPU));
+  archive.write("std", model.std.to(torch::kCPU));
+  SaveModule(archive, "net", model.net);
+  return WriteArchiveFile(path, kShapeModelMagic, kShapeModelVersion, archive);
+}
+
+namespace {
+
+absl::StatusOr<ShapeModel> ReadShapeModel(torch::serialize::InputArchive& archive,
+                                          const std::string& source, const c10::Device& device) {
+  SMD_ASSIGN_OR_RETURN(std::string meta_text, ReadString(archive, "meta"));
+  SMD_ASSIGN_OR_RETURN(nlohmann::json meta, ParseJsonText(meta_text, source));
+  ShapeModel m;
+  SMD_ASSIGN_OR_RETURN(m.config, ParseShapeAutoencoderConfig(meta.value("config", nlohmann::json::object()).dump(),
+                                                             source + " shape config"));
+  m.body_model_id = meta.value("body_model_id", "");
+  SMD_ASSIGN_OR_RETURN(m.topology_hash, ParseHex(meta, "topology_hash", source));
+  SMD_ASSIGN_OR_RETURN(m.mean, ReadTensor(archive, "mean"));
+  SMD_ASSIGN_OR_RETURN(m.std, ReadTensor(archive, "std"));
+  SMD_RETURN_IF_ERROR(Expect(m.mean.sizes().equals({m.config.k, 3}) &&
+                                 m.std.sizes().equals({m.config.k, 3}),
+                             source, "shape normalisation is not [k, 3]"));
+  m.net = ShapeAutoencoder(m.config);
+  SMD_RETURN_IF_ERROR(LoadModule(archive, "net", m.net, source));
+  m.net->to(device);
+  m.net->eval();
+  m.mean = m.mean.to(device);
+  m.std = m.std.to(device);
+  return m;
+}
+
+}  // namespace
+
+absl::StatusOr<ShapeModel> LoadShapeModel(const std::string& path, const c10::Device& device) {
+  SMD_ASSIGN_OR_RETURN(auto archive,
+                       ReadArchiveFile(path, kShapeModelMagic, kShapeModelVersion, device));
+  return ReadShapeModel(*archive, path, device);
+}
+
+absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  nlohmann::json meta;
+  meta["config"] = nlohmann::json::parse(StaeConfigToJson(b.config));
+  meta["diffusion_steps"] = b.diffusion_steps;
+  meta["fps"] = b.fps;
+  meta["action_names"] = b.action_names;
+  meta["vocabulary"] = b.vocabulary.words();
+  meta["body_model_id"] = b.body.body_model_id;
+  meta["body_model_hash"] = Hex(b.body.body_model_hash);
+  meta["topology_hash"] = Hex(b.body.topology_hash);
+  meta["parents"] = b.body.parents;
+  meta["joint_names"] = b.body.joint_names;
+  meta["training"] = b.training.empty() ? nlohmann::json::object() : nlohmann::json::parse(b.training);
+  WriteString(archive, "meta", meta.dump(2));
+  SaveModule(archive, "stae", b.stae);
+  SaveModule(archive, "dynamic", b.dynamic);
+  archive.write("normalizer_mean", b.normalizer.mean().to(torch::kCPU));
+  archive.write("normalizer_std", b.normalizer.std().to(torch::kCPU));
+  archive.write("basis", b.basis.to(torch::kCPU));
+  archive.write("template_vertices", b.body.template_vertices.to(torch::kCPU));
+  archive.write("faces", b.body.faces.to(torch::kCPU));
+  archive.write("joint_regressor", b.body.joint_regressor.to(torch::kCPU));
+  {
+    torch::serialize::OutputArchive shape;
+    nlohmann::json shape_meta;
+    shape_meta["config"] = nlohmann::json::parse(ShapeAutoencoderConfigToJson(b.shape.config));
+    shape_meta["body_model_id"] = b.shape.body_model_id;
+    shape_meta["topology_hash"] = Hex(b.shape.topology_hash);
+    WriteString(shape, "meta", shape_meta.dump(2));
+    shape.write("mean", b.shape.mean.to(torch::kCPU));
+    shape.write("std", b.shape.std.to(torch::kCPU));
+    SaveModule(shape, "net", b.shape.net);
+    archive.write("shape", shape);
+  }
+  return WriteArchiveFile(path, kModelBundleMagic, kModelBundleVersion, archive);
+}
+
+absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::Device& device) {
+  SMD_ASSIGN_OR_RETURN(auto archive_ptr,
+                       ReadArchiveFile(path, kModelBundleMagic, kModelBundleVersion, device));
+  torch::serialize::InputArchive& archive = *archive_ptr;
+  SMD_ASSIGN_OR_RETURN(std::string meta_text, ReadString(archive, "meta"));
+  SMD_ASSIGN_OR_RETURN(nlohmann::json meta, ParseJsonText(meta_text, path));
+  ModelBundle b;
+  SMD_ASSIGN_OR_RETURN(b.config, ParseStaeConfig(meta.value("config", nlohmann::json::object()).dump(),
+                                                 path + " config"));
+  b.diffusion_steps = meta.value("diffusion_steps", 0);
+  b.fps = meta.value("fps", 0.0);
+  SMD_RETURN_IF_ERROR(Expect(b.diffusion_steps >= 1 && b.fps > 0, path,
+                             "diffusion_steps and fps must be positive"));
+  b.action_names = meta.value("action_names", std::vector<std::string>{});
+  SMD_RETURN_IF_ERROR(Expect(static_cast<int>(b.action_names.size()) == b.config.num_actions,
+                             path, absl::StrCat(b.action_names.size(), " action names for a model of ",
+                                                b.config.num_actions, " actions")));
+  SMD_ASSIGN_OR_RETURN(b.vocabulary, TextVocabulary::FromWords(
+                                         meta.value("vocabulary", std::vector<std::string>{})));
+  b.body.body_model_id = meta.value("body_model_id", "");
+  SMD_ASSIGN_OR_RETURN(b.body.body_model_hash, ParseHex(meta, "body_model_hash", path));
+  SMD_ASSIGN_OR_RETURN(b.body.topology_hash, ParseHex(meta, "topology_hash", path));
+  b.body.parents = meta.value("parents", std::vector<int>{});
+  b.body.joint_names = meta.value("joint_names", std::vector<std::string>{});
+  if (meta.contains("training")) b.training = meta["training"].dump(2);
+
+  b.stae = Stae(b.config);
+  b.dynamic = DynamicEncoder(b.config, b.vocabulary.size());
+  SMD_RETURN_IF_ERROR(LoadModule(archive, "stae", b.stae, path));
+  SMD_RETURN_IF_ERROR(LoadModule(archive, "dynamic", b.dynamic, path));
+  SMD_ASSIGN_OR_RETURN(torch::Tensor mean, ReadTensor(archive, "normalizer_mean"));
+  SMD_ASSIGN_OR_RETURN(torch::Tensor std, ReadTensor(archive, "normalizer_std"));
+  SMD_ASSIGN_OR_RETURN(b.normalizer, Normalizer::FromTensors(mean, std));
+  SMD_RETURN_IF_ERROR(Expect(b.normalizer.k() == b.config.k, path,
+                             "normalisation statistics do not have the model's k"));
+  SMD_ASSIGN_OR_RETURN(b.basis, ReadTensor(archive, "basis"));
+  SMD_ASSIGN_OR_RETURN(b.body.template_vertices, ReadTensor(archive, "template_vertices"));
+  SMD_ASSIGN_OR_RETURN(b.body.faces, ReadTensor(archive, "faces"));
+  SMD_ASSIGN_OR_RETURN(b.body.joint_regressor, ReadTensor(archive, "joint_regressor"));
+  const int64_t N = b.body.template_vertices.size(0);
+  SMD_RETURN_IF_ERROR(Expect(b.basis.dim() == 2 && b.basis.size(0) == N &&
+                                 b.basis.size(1) == b.config.k,
+                             path, absl::StrCat("the basis is not [", N, ", ", b.config.k, "]")));
+  SMD_RETURN_IF_ERROR(Expect(b.body.joint_regressor.dim() == 2 &&
+                                 b.body.joint_regressor.size(1) == N &&
+                                 b.body.joint_regressor.size(0) ==
+                                     static_cast<int64_t>(b.body.parents.size()),
+                             path, "the joint regressor does not match the skeleton and mesh"));
+  const uint64_t faces_hash = TopologyHash(b.body.TemplateMesh().faces, static_cast<int>(N));
+  SMD_RETURN_IF_ERROR(Expect(faces_hash == b.body.topology_hash, path,
+                             absl::StrCat("its faces hash to ", Hex(faces_hash),
+                                          " but the bundle claims topology ",
+                                          Hex(b.body.topology_hash))));
+
+  torch::serialize::InputArchive shape_archive;
+  SMD_RETURN_IF_ERROR(Expect(archive.try_read("shape", shape_archive), path,
+                             "the shape model is missing"));
+  SMD_ASSIGN_OR_RETURN(b.shape, ReadShapeModel(shape_archive, path + " (shape model)", device));
+  SMD_RETURN_IF_ERROR(Expect(b.shape.topology_hash == b.body.topology_hash &&
+                                 b.shape.config.k == b.config.k &&
+                                 b.shape.config.latent == b.config.shape_dim,
+                             path, "the shape model was made for another body, k or width"));
+
+  b.stae->to(device);
+  b.dynamic->to(device);
+  b.stae->eval();
+  b.dynamic->eval();
+  b.normalizer = b.normalizer.To(device);
+  b.basis = b.basis.to(device);
+  return b;
+}
+
+absl::Status CheckBundleTopology(const ModelBundle& bundle, const Mesh& mesh) {
+  const uint64_t hash = TopologyHash(mesh.faces, static_cast<int>(mesh.vertices.rows()));
+  if (mesh.vertices.rows() == bundle.body.num_vertices() && hash == bundle.body.topology_hash) {
+    return absl::OkStatus();
+  }
+  return absl::FailedPreconditionError(absl::StrCat(
+      "the mesh (", mesh.vertices.rows(), " vertices, topology ", Hex(hash),
+      ") is not the model's body \"", bundle.body.body_model_id, "\" (",
+      bundle.body.num_vertices(), " vertices, topology ", Hex(bundle.body.topology_hash), ")"));
+}
+
+absl::StatusOr<int> FindAction(const ModelBundle& bundle, absl::string_view name) {
+  for (size_t i = 0; i < bundle.action_names.size(); ++i) {
+    if (bundle.action_names[i] == name) return static_cast<int>(i);
+  }
+  return absl::InvalidArgumentError(absl::StrCat("action: unknown action \"", name,
+                                                 "\"; the model knows ",
+                                                 absl::StrJoin(bundle.action_names, ", ")));
+}
+
+}  // namespace smd

@@ -1,0 +1,104 @@
+// The files that carry trained models:
+//
+//   .smdshape   the shape autoencoder (smd train-shape), with its input normalisation and
+//               the body it was trained on;
+//   .smdmodel   the serving bundle (smd train): the STAE denoiser and condition encoders
+//               with EMA weights, their configs, the normalisation statistics, the text
+//               vocabulary and action names, the frozen shape model, and what is needed to
+//               turn coefficients into meshes and joints on that body: the spectral basis,
+//               the template mesh, the joint regressor and skeleton.
+//
+// Both are archive files (archive_file.h: magic, version, CRC). Loaders check every piece
+// against the others (sizes, vocabulary and action counts, the basis and faces against the
+// stored topology hash) and refuse a bundle that does not hold together with a message
+// naming the file and the mismatch.
+//
+//   SMD_ASSIGN_OR_RETURN(ModelBundle bundle, LoadModelBundle("models/smd-default.smdmodel", device));
+//   SMD_RETURN_IF_ERROR(CheckBundleTopology(bundle, mesh));   // before using a user's mesh
+#ifndef SMD_CORE_MODEL_MODEL_BUNDLE_H_
+#define SMD_CORE_MODEL_MODEL_BUNDLE_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/body/body_model.h"
+#include "core/geometry/mesh.h"
+#include "core/model/dynamic_encoder.h"
+#include "core/model/model_config.h"
+#include "core/model/shape_autoencoder.h"
+#include "core/model/stae.h"
+#include "core/model/text_vocabulary.h"
+#include "core/spectral/spectral_basis.h"
+#include "core/model/normalizer.h"
+
+namespace smd {
+
+inline constexpr char kShapeModelMagic[] = "SMDSHAPE";
+inline constexpr char kModelBundleMagic[] = "SMDMODEL";
+inline constexpr uint32_t kShapeModelVersion = 1;
+inline constexpr uint32_t kModelBundleVersion = 1;
+
+// The body a model was trained on, as far as generation needs it.
+struct BundleBody {
+  std::string body_model_id;
+  uint64_t body_model_hash = 0;
+  uint64_t topology_hash = 0;
+  torch::Tensor template_vertices;  // [N, 3] float32, T-pose at zero shape
+  torch::Tensor faces;              // [M, 3] int64
+  torch::Tensor joint_regressor;    // [J, N] float32 (dense)
+  std::vector<int> parents;         // [J]
+  std::vector<std::string> joint_names;
+  int num_vertices() const { return static_cast<int>(template_vertices.size(0)); }
+
+  static BundleBody FromBodyModel(const BodyModel& body);
+  Mesh TemplateMesh() const;
+};
+
+struct ShapeModel {
+  ShapeAutoencoderConfig config;
+  ShapeAutoencoder net{nullptr};
+  torch::Tensor mean, std;  // [k, 3] input normalisation (the dataset's coefficient rows)
+  std::string body_model_id;
+  uint64_t topology_hash = 0;
+
+  // Canonical coefficients [B, k, 3] (un-normalised) -> z_s [B, latent], no gradient.
+  torch::Tensor Embed(const torch::Tensor& coefficients);
+};
+
+struct ModelBundle {
+  StaeConfig config;
+  int diffusion_steps = 1000;
+  double fps = 20;
+  std::vector<std::string> action_names;
+  TextVocabulary vocabulary;
+  Stae stae{nullptr};
+  DynamicEncoder dynamic{nullptr};
+  Normalizer normalizer;
+  ShapeModel shape;
+  BundleBody body;
+  torch::Tensor basis;   // [N, k] float32
+  std::string training;  // JSON: how the model was made (preset, dataset, steps, losses)
+};
+
+absl::Status SaveShapeModel(ShapeModel& model, const std::string& path);
+absl::StatusOr<ShapeModel> LoadShapeModel(const std::string& path, const c10::Device& device);
+
+absl::Status SaveModelBundle(ModelBundle& bundle, const std::string& path);
+// Loads onto `device` in eval mode.
+absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::Device& device);
+
+// FAILED_PRECONDITION naming both hashes unless `mesh` has the bundle body's topology
+// (vertex count and faces).
+absl::Status CheckBundleTopology(const ModelBundle& bundle, const Mesh& mesh);
+
+// The index of `name` in bundle.action_names; INVALID_ARGUMENT listing the known names.
+absl::StatusOr<int> FindAction(const ModelBundle& bundle, absl::string_view name);
+
+}  // namespace smd
+
+#endif  // SMD_CORE_MODEL_MODEL_BUNDLE_H_

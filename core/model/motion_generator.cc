@@ -1,0 +1,143 @@
+#include "core/model/motion_generator.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/body/body_forward.h"
+#include "core/util/status_macros.h"
+
+namespace smd {
+
+MotionGenerator::MotionGenerator(ModelBundle* bundle)
+    : bundle_(bundle), schedule_(*NoiseSchedule::Cosine(bundle->diffusion_steps)) {}
+
+absl::StatusOr<torch::Tensor> MotionGenerator::ShapeEmbedding(const Vertices& vertices) {
+  const int N = bundle_->body.num_vertices();
+  if (vertices.rows() != N) {
+    return absl::InvalidArgumentError(absl::StrCat("mesh: has ", vertices.rows(),
+                                                   " vertices; the model's body has ", N));
+  }
+  if (!vertices.allFinite()) {
+    return absl::InvalidArgumentError("mesh: has NaN or infinite coordinates");
+  }
+  torch::NoGradGuard no_grad;
+  const torch::Device device = bundle_->basis.device();
+  torch::Tensor v = torch::from_blob(const_cast<float*>(vertices.data()), {N, 3}, torch::kFloat32)
+                        .to(device);
+  torch::Tensor pelvis = bundle_->body.joint_regressor.to(device)[0].matmul(v);  // [3]
+  torch::Tensor coefficients = bundle_->basis.t().matmul(v - pelvis);          // [k, 3]
+  return bundle_->shape.Embed(coefficients.unsqueeze(0))[0];
+}
+
+absl::StatusOr<torch::Tensor> MotionGenerator::TextEmbedding(const std::string& text) {
+  if (TokenizeCaption(text).empty()) {
+    return absl::InvalidArgumentError("text: is empty (no words)");
+  }
+  torch::NoGradGuard no_grad;
+  std::vector<int64_t> ids = bundle_->vocabulary.Encode(text, bundle_->config.text_max_tokens);
+  torch::Tensor tokens =
+      torch::tensor(ids, torch::kInt64).unsqueeze(0).to(bundle_->basis.device());
+  return bundle_->dynamic->EncodeTokens(tokens)[0];
+}
+
+absl::StatusOr<torch::Tensor> MotionGenerator::ActionEmbedding(const std::string& action) {
+  SMD_ASSIGN_OR_RETURN(int id, FindAction(*bundle_, action));
+  torch::NoGradGuard no_grad;
+  torch::Tensor ids = torch::tensor({static_cast<int64_t>(id)}, torch::kInt64)
+                          .to(bundle_->basis.device());
+  return bundle_->dynamic->EncodeActions(ids)[0];
+}
+
+torch::Tensor MotionGenerator::GuidedPrediction(const torch::Tensor& x_t, int timestep,
+                                                const torch::Tensor& dynamic,
+                                                const torch::Tensor& shape,
+                                                const torch::Tensor& frame_mask,
+                                                const GuidanceScales& guidance) {
+  const std::vector<GuidanceRow> rows = GuidanceRows(guidance);
+  const int64_t B = x_t.size(0), R = static_cast<int64_t>(rows.size());
+  const torch::TensorOptions bools = torch::TensorOptions().dtype(torch::kBool).device(x_t.device());
+  std::vector<torch::Tensor> keep_d, keep_s;
+  for (const GuidanceRow& row : rows) {
+    keep_d.push_back(torch::full({B}, row.dynamic, bools));
+    keep_s.push_back(torch::full({B}, row.shape, bools));
+  }
+  StaeInput in;
+  in.x_t = x_t.repeat({R, 1, 1, 1});
+  in.t = torch::full({R * B}, timestep, torch::TensorOptions().dtype(torch::kInt64).device(x_t.device()));
+  in.frame_mask = frame_mask.repeat({R, 1});
+  in.dynamic = dynamic.repeat({R, 1});
+  in.shape = shape.repeat({R, 1});
+  in.keep_dynamic = torch::cat(keep_d);
+  in.keep_shape = torch::cat(keep_s);
+  torch::Tensor out = bundle_->stae->forward(in);  // [R * B, F, k + 2, 3]
+  return CombineGuidance(rows, out.view({R, B, out.size(1), out.size(2), 3}));
+}
+
+absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dynamic,
+                                                        const torch::Tensor& shape,
+                                                        const GenerateOptions& options) {
+  if (options.frames < 1 || options.frames > bundle_->config.max_frames) {
+    return absl::InvalidArgumentError(absl::StrCat("frames: must be in [1, ",
+                                                   bundle_->config.max_frames, "], got ",
+                                                   options.frames));
+  }
+  SMD_RETURN_IF_ERROR(ValidateGuidance(options.guidance));
+  SMD_ASSIGN_OR_RETURN(SamplingPlan plan, SamplingPlan::Create(schedule_, options.sampler));
+  torch::NoGradGuard no_grad;
+  const torch::Device device = bundle_->basis.device();
+  const int64_t rows = bundle_->config.k + 2;
+  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(options.seed);
+  auto noise = [&] {
+    return torch::randn({1, options.frames, rows, 3}, generator, torch::kFloat32).to(device);
+  };
+  torch::Tensor mask = torch::ones({1, options.frames}, torch::TensorOptions().dtype(torch::kBool).device(device));
+  torch::Tensor z_d = dynamic.unsqueeze(0), z_s = shape.unsqueeze(0);
+  SMD_ASSIGN_OR_RETURN(
+      torch::Tensor x,
+      SampleLoop(
+          plan, noise(),
+          [&](const at::Tensor& x_t, int t) -> absl::StatusOr<at::Tensor> {
+            return GuidedPrediction(x_t, t, z_d, z_s, mask, options.guidance);
+          },
+          noise));
+  return bundle_->normalizer.Denormalize(x[0]);
+}
+
+torch::Tensor WorldVertices(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {
+  torch::NoGradGuard no_grad;
+  const int k = bundle.config.k;
+  const int kp = k_prime <= 0 ? k : std::min(k_prime, k);
+  torch::Tensor coefficients = x0.slice(1, 0, kp);                        // [F, k', 3]
+  torch::Tensor canonical = bundle.basis.slice(1, 0, kp).matmul(coefficients);  // [F, N, 3]
+  torch::Tensor R = *AxisAngleToMatrix(x0.select(1, k));  // [F, 3, 3]; the shape is right by construction
+  torch::Tensor p = x0.select(1, k + 1);                                  // [F, 3]
+  return canonical.matmul(R.transpose(1, 2)) + p.unsqueeze(1);
+}
+
+torch::Tensor RegressJoints(const ModelBundle& bundle, const torch::Tensor& vertices) {
+  return bundle.body.joint_regressor.to(vertices.device()).matmul(vertices);
+}
+
+MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {
+  torch::NoGradGuard no_grad;
+  const int k = bundle.config.k;
+  torch::Tensor vertices = WorldVertices(bundle, x0, k_prime);
+  torch::Tensor joints = RegressJoints(bundle, vertices);
+  auto rows = [](const torch::Tensor& t) {
+    torch::Tensor c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();
+    const int64_t r = c.size(0);
+    return MeshMotion::Rows(Eigen::Map<const MeshMotion::Rows>(c.data_ptr<float>(), r, c.numel() / r));
+  };
+  MeshMotion m;
+  m.fps = bundle.fps;
+  m.vertices = rows(vertices);
+  m.joints = rows(joints);
+  m.root_rotation = rows(x0.select(1, k));
+  m.root_translation = rows(x0.select(1, k + 1));
+  m.faces = bundle.body.TemplateMesh().faces;
+  m.parents = bundle.body.parents;
+  m.joint_names = bundle.body.joint_names;
+  return m;
+}
+
+}  // namespace smd

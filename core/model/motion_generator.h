@@ -1,0 +1,84 @@
+// Generation with a trained bundle: a target body mesh and a text or action in, a motion
+// out (paper Algorithm 1 with the guidance of Eq. 15 and the samplers of
+// core/diffusion/sampler.h).
+//
+//   MotionGenerator gen(&bundle);
+//   SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, gen.ShapeEmbedding(mesh.vertices));
+//   SMD_ASSIGN_OR_RETURN(torch::Tensor z_d, gen.TextEmbedding("a person walks forward"));
+//   SMD_ASSIGN_OR_RETURN(torch::Tensor x0, gen.Generate(z_d, z_s, options));  // [F, k + 2, 3]
+//   torch::Tensor verts = WorldVertices(bundle, x0);                         // [F, N, 3]
+//
+// The target mesh may be in any pose: the shape encoder was trained to see through pose.
+// It is centred on its regressed pelvis, as the training meshes were; its facing is taken
+// as is (a user's mesh carries no root rotation to remove), which suits T-pose and
+// A-pose bodies facing +Z, the body model's convention.
+//
+// Same bundle, inputs and seed give the same motion: the noise comes from a CPU generator
+// seeded per call (also when the model runs on CUDA), never from global state.
+#ifndef SMD_CORE_MODEL_MOTION_GENERATOR_H_
+#define SMD_CORE_MODEL_MOTION_GENERATOR_H_
+
+#include <cstdint>
+#include <string>
+
+#include <torch/torch.h>
+
+#include "absl/status/statusor.h"
+#include "core/diffusion/guidance.h"
+#include "core/diffusion/noise_schedule.h"
+#include "core/diffusion/sampler.h"
+#include "core/geometry/mesh.h"
+#include "core/model/model_bundle.h"
+#include "core/motion/mesh_motion.h"
+
+namespace smd {
+
+struct GenerateOptions {
+  int frames = 60;
+  uint64_t seed = 0;
+  SamplerSpec sampler;  // default DDIM-50
+  GuidanceScales guidance;
+};
+
+class MotionGenerator {
+ public:
+  // `bundle` must outlive the generator. REQUIRES: bundle loaded (LoadModelBundle).
+  explicit MotionGenerator(ModelBundle* bundle);
+
+  // z_s [shape_dim] of a mesh in the bundle's topology (vertex count checked; the caller
+  // checks faces with CheckBundleTopology). INVALID_ARGUMENT naming "mesh" for a wrong
+  // vertex count or non-finite coordinates.
+  absl::StatusOr<torch::Tensor> ShapeEmbedding(const Vertices& vertices);
+  // z_d [latent]. INVALID_ARGUMENT for an empty text or an unknown action.
+  absl::StatusOr<torch::Tensor> TextEmbedding(const std::string& text);
+  absl::StatusOr<torch::Tensor> ActionEmbedding(const std::string& action);
+
+  // x0 [F, k + 2, 3], un-normalised, on the bundle's device. INVALID_ARGUMENT for frames
+  // outside [1, max_frames], bad sampler steps or guidance.
+  absl::StatusOr<torch::Tensor> Generate(const torch::Tensor& dynamic, const torch::Tensor& shape,
+                                         const GenerateOptions& options);
+
+  // The guided x0 prediction of one denoising step for a batch of B motions: rows for the
+  // guidance terms are stacked into one forward. x_t [B, F, k + 2, 3] normalised.
+  torch::Tensor GuidedPrediction(const torch::Tensor& x_t, int timestep, const torch::Tensor& dynamic,
+                                 const torch::Tensor& shape, const torch::Tensor& frame_mask,
+                                 const GuidanceScales& guidance);
+
+  const NoiseSchedule& schedule() const { return schedule_; }
+
+ private:
+  ModelBundle* bundle_;
+  NoiseSchedule schedule_;
+};
+
+// World-space vertices [F, N, 3] of x0 [F, k + 2, 3]: V = R(root rotation) (U C) + root
+// translation, using the first `k_prime` coefficients (all if <= 0).
+torch::Tensor WorldVertices(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime = 0);
+// Joints [F, J, 3] regressed from world vertices [F, N, 3].
+torch::Tensor RegressJoints(const ModelBundle& bundle, const torch::Tensor& vertices);
+// The world-space meshes, joints and root trajectory of x0, on the CPU, for export.
+MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime = 0);
+
+}  // namespace smd
+
+#endif  // SMD_CORE_MODEL_MOTION_GENERATOR_H_

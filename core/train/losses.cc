@@ -1,0 +1,53 @@
+#include "core/train/losses.h"
+
+namespace smd {
+namespace {
+
+// Mean over valid frames of `per_frame` [B, F] (already reduced over the frame's elements).
+torch::Tensor MaskedFrameMean(const torch::Tensor& per_frame, const torch::Tensor& mask) {
+  torch::Tensor m = mask.to(per_frame.dtype());
+  return (per_frame * m).sum() / m.sum().clamp_min(1.0);
+}
+
+}  // namespace
+
+torch::Tensor CoefficientWeights(const Normalizer& normalizer) {
+  torch::Tensor var = normalizer.std().slice(0, 0, normalizer.k()).square();
+  return var / var.mean();
+}
+
+torch::Tensor CanonicalMeshLoss(const torch::Tensor& pred, const torch::Tensor& target,
+                                const torch::Tensor& mask, int num_vertices) {
+  torch::Tensor per_frame = (pred - target).square().sum({2, 3}) / (3.0 * num_vertices);
+  return MaskedFrameMean(per_frame, mask);
+}
+
+LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target_n,
+                        const torch::Tensor& mask, const Normalizer& normalizer,
+                        const torch::Tensor& coefficient_weights, int num_vertices,
+                        const LossWeights& weights) {
+  const int k = normalizer.k();
+  LossTerms l;
+  torch::Tensor err_n = pred_n - target_n;
+  l.diffusion = MaskedFrameMean(err_n.square().mean({2, 3}), mask);
+  l.coefficient = MaskedFrameMean(
+      (err_n.slice(2, 0, k).square() * coefficient_weights).mean({2, 3}), mask);
+
+  torch::Tensor pred = normalizer.Denormalize(pred_n);
+  torch::Tensor target = normalizer.Denormalize(target_n);
+  l.mesh = CanonicalMeshLoss(pred.slice(2, 0, k), target.slice(2, 0, k), mask, num_vertices);
+  torch::Tensor root_err = pred.slice(2, k) - target.slice(2, k);  // [B, F, 2, 3]
+  l.position = MaskedFrameMean(root_err.square().mean({2, 3}), mask);
+
+  torch::Tensor p = pred.select(2, k + 1), q = target.select(2, k + 1);  // [B, F, 3]
+  torch::Tensor dp = (p.slice(1, 1) - p.slice(1, 0, -1)) - (q.slice(1, 1) - q.slice(1, 0, -1));
+  torch::Tensor pair_mask = mask.slice(1, 1).logical_and(mask.slice(1, 0, -1));
+  l.residual = MaskedFrameMean(dp.square().mean(2), pair_mask);
+
+  l.total = weights.diffusion * l.diffusion + weights.coefficient * l.coefficient +
+            weights.mesh * l.mesh + weights.position * l.position +
+            weights.residual * l.residual;
+  return l;
+}
+
+}  // namespace smd

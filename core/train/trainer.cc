@@ -1,0 +1,403 @@
+#include "core/train/trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "core/body/body_model_file.h"
+#include "core/data/dataset_format.h"
+#include "core/data/progress.h"
+#include "core/diffusion/noise_schedule.h"
+#include "core/model/archive_file.h"
+#include "core/model/model_bundle.h"
+#include "core/spectral/tensor_transform.h"
+#include "core/train/ema.h"
+#include "core/train/losses.h"
+#include "core/train/motion_training_set.h"
+#include "core/train/run_log.h"
+#include "core/util/file_util.h"
+#include "core/util/status_macros.h"
+#include "core/util/torch_status.h"
+#include "spdlog/spdlog.h"
+
+namespace smd {
+namespace {
+
+constexpr char kCheckpointMagic[] = "SMDCKPT1";
+constexpr uint32_t kCheckpointVersion = 1;
+
+// The networks being trained and their EMA copies.
+struct Networks {
+  Stae stae{nullptr}, ema_stae{nullptr};
+  DynamicEncoder dynamic{nullptr}, ema_dynamic{nullptr};
+};
+
+// Everything a step needs that does not change during the run.
+struct RunData {
+  TrainConfig config;
+  MotionTrainingSet train, val;
+  Normalizer normalizer;
+  torch::Tensor coefficient_weights;
+  int num_vertices = 0;
+  TextVocabulary vocabulary;
+  // Per subject: shape embeddings of its T-pose and posed meshes, [P + 1, S] on device.
+  std::vector<torch::Tensor> train_shapes, val_shapes;
+  NoiseSchedule schedule = *NoiseSchedule::Cosine(1);
+  torch::Device device = torch::kCPU;
+};
+
+std::vector<torch::Tensor> EmbedSubjects(ShapeModel& shape, const MotionTrainingSet& set,
+                                         const torch::Device& device) {
+  std::vector<torch::Tensor> out;
+  for (const TrainingSubject& s : set.subjects()) {
+    torch::Tensor meshes = torch::cat({s.tpose.unsqueeze(0), s.posed}, 0).to(device);
+    out.push_back(shape.Embed(meshes));
+  }
+  return out;
+}
+
+// One forward pass and the losses for a batch drawn with `step_seed`. `train` selects
+// training behaviour (dropout, condition dropping, word dropout).
+LossTerms StepLosses(RunData& run, Stae& stae, DynamicEncoder& dynamic,
+                     const MotionTrainingSet& set, const std::vector<torch::Tensor>& shapes,
+                     uint64_t step_seed, bool train) {
+  const TrainConfig& c = run.config;
+  std::mt19937_64 rng(step_seed);
+  MotionBatch mb = set.SampleBatch(rng, c.batch, c.min_frames, c.max_frames);
+  const int B = c.batch;
+  at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(step_seed ^ 0x5DEECE66Dull);
+
+  torch::Tensor x0 = run.normalizer.Normalize(mb.x0.to(run.device));
+  torch::Tensor mask = mb.mask.to(run.device);
+  torch::Tensor t = torch::randint(1, c.diffusion_steps + 1, {B}, gen, torch::kInt64);
+  torch::Tensor noise = torch::randn(x0.sizes(), gen, torch::kFloat32).to(run.device);
+  torch::Tensor x_t = run.schedule.QSample(x0, t.to(run.device), noise);
+
+  // Dynamic condition: text or action per sample; conditions dropped independently.
+  std::uniform_real_distribution<float> u(0, 1);
+  std::vector<int64_t> action(B), use_text(B);
+  std::vector<uint8_t> keep_d(B), keep_s(B);
+  std::vector<torch::Tensor> shape_rows;
+  int max_tokens = 1;
+  std::vector<std::vector<int64_t>> tokens(B);
+  for (int b = 0; b < B; ++b) {
+    const int64_t a = mb.action[b].item<int64_t>();
+    use_text[b] = !mb.caption[b].empty() && (a < 0 || u(rng) < c.text_fraction);
+    action[b] = std::max<int64_t>(a, 0);
+    tokens[b] = run.vocabulary.Encode(use_text[b] ? mb.caption[b] : "", c.model.text_max_tokens);
+    if (train) {
+      for (int64_t& id : tokens[b]) {
+        if (u(rng) < c.word_dropout) id = TextVocabulary::kUnknown;
+      }
+    }
+    max_tokens = std::max<int>(max_tokens, static_cast<int>(tokens[b].size()));
+    keep_d[b] = !train || u(rng) >= c.drop_dynamic;
+    keep_s[b] = !train || u(rng) >= c.drop_shape;
+    const torch::Tensor& table = shapes[mb.subject[b]];
+    shape_rows.push_back(
+        table[std::uniform_int_distribution<int64_t>(0, table.size(0) - 1)(rng)]);
+  }
+  torch::Tensor token_tensor = torch::zeros({B, max_tokens}, torch::kInt64);
+  for (int b = 0; b < B; ++b) {
+    for (size_t i = 0; i < tokens[b].size(); ++i) token_tensor[b][i] = tokens[b][i];
+  }
+  auto to_bool = [&](const std::vector<uint8_t>& v) {
+    return torch::tensor(std::vector<int64_t>(v.begin(), v.end())).to(torch::kBool).to(run.device);
+  };
+  torch::Tensor text_rows = torch::tensor(use_text).to(torch::kBool).to(run.device);
+  torch::Tensor z_text = dynamic->EncodeTokens(token_tensor.to(run.device));
+  torch::Tensor z_action = dynamic->EncodeActions(torch::tensor(action).to(run.device));
+
+  StaeInput in;
+  in.x_t = x_t;
+  in.t = t.to(run.device);
+  in.frame_mask = mask;
+  in.dynamic = torch::where(text_rows.unsqueeze(1), z_text, z_action);
+  in.keep_dynamic = to_bool(keep_d);
+  in.shape = torch::stack(shape_rows);
+  in.keep_shape = to_bool(keep_s);
+  torch::Tensor pred = stae->forward(in);
+  return ComputeLosses(pred, x0, mask, run.normalizer, run.coefficient_weights, run.num_vertices,
+                       c.weights);
+}
+
+nlohmann::json LossJson(const LossTerms& l) {
+  return {{"loss", l.total.item<double>()},       {"diffusion", l.diffusion.item<double>()},
+          {"coefficient", l.coefficient.item<double>()}, {"mesh", l.mesh.item<double>()},
+          {"position", l.position.item<double>()}, {"residual", l.residual.item<double>()}};
+}
+
+double Validate(RunData& run, Networks& nets) {
+  torch::NoGradGuard no_grad;
+  nets.ema_stae->eval();
+  nets.ema_dynamic->eval();
+  double total = 0;
+  for (int i = 0; i < run.config.validation_batches; ++i) {
+    total += StepLosses(run, nets.ema_stae, nets.ema_dynamic, run.val, run.val_shapes,
+                        StepSeed(run.config.seed ^ 0xA5A5A5A5ull, i), /*train=*/false)
+                 .total.item<double>();
+  }
+  return total / std::max(1, run.config.validation_batches);
+}
+
+double LearningRate(const TrainConfig& c, int64_t step) {
+  if (step < c.warmup_steps) return c.lr * (step + 1) / static_cast<double>(c.warmup_steps);
+  const double progress =
+      static_cast<double>(step - c.warmup_steps) / std::max<int64_t>(1, c.steps - c.warmup_steps);
+  return c.lr * (0.1 + 0.9 * 0.5 * (1 + std::cos(M_PI * std::min(1.0, progress))));
+}
+
+template <typename M>
+void WriteModule(torch::serialize::OutputArchive& archive, const std::string& key, M& m) {
+  torch::serialize::OutputArchive sub;
+  m->save(sub);
+  archive.write(key, sub);
+}
+
+template <typename M>
+void ReadModule(torch::serialize::InputArchive& archive, const std::string& key, M& m) {
+  torch::serialize::InputArchive sub;
+  archive.read(key, sub);
+  m->load(sub);
+}
+
+absl::Status SaveCheckpoint(const std::string& path, Networks& nets, torch::optim::Optimizer& opt,
+                            int64_t step, const std::string& config_json) {
+  torch::serialize::OutputArchive archive;
+  WriteString(archive, "config", config_json);
+  archive.write("step", torch::tensor(step));
+  WriteModule(archive, "stae", nets.stae);
+  WriteModule(archive, "dynamic", nets.dynamic);
+  WriteModule(archive, "ema_stae", nets.ema_stae);
+  WriteModule(archive, "ema_dynamic", nets.ema_dynamic);
+  torch::serialize::OutputArchive optimizer;
+  opt.save(optimizer);
+  archive.write("optimizer", optimizer);
+  return WriteArchiveFile(path, kCheckpointMagic, kCheckpointVersion, archive);
+}
+
+absl::StatusOr<int64_t> LoadCheckpoint(const std::string& path, Networks& nets,
+                                       torch::optim::Optimizer& opt, const std::string& config_json,
+                                       const torch::Device& device) {
+  SMD_ASSIGN_OR_RETURN(auto archive,
+                       ReadArchiveFile(path, kCheckpointMagic, kCheckpointVersion, device));
+  SMD_ASSIGN_OR_RETURN(std::string stored, ReadString(*archive, "config"));
+  if (stored != config_json) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        path, ": the checkpoint was made with another config; resume with the same config or "
+              "use a new out directory"));
+  }
+  int64_t step = 0;
+  SMD_RETURN_IF_ERROR(TorchCall(absl::StrCat("loading ", path), [&] {
+    torch::Tensor s;
+    archive->read("step", s);
+    step = s.item<int64_t>();
+    ReadModule(*archive, "stae", nets.stae);
+    ReadModule(*archive, "dynamic", nets.dynamic);
+    ReadModule(*archive, "ema_stae", nets.ema_stae);
+    ReadModule(*archive, "ema_dynamic", nets.ema_dynamic);
+    torch::serialize::InputArchive optimizer;
+    archive->read("optimizer", optimizer);
+    opt.load(optimizer);
+  }));
+  return step;
+}
+
+// The config with what the data decides filled in, as the run records it.
+absl::StatusOr<TrainConfig> Resolve(TrainConfig c, const Dataset& dataset, const ShapeModel& shape) {
+  c.model.num_actions = std::max<int>(1, static_cast<int>(dataset.manifest().action_names.size()));
+  c.model.shape_dim = shape.config.latent;
+  if (shape.config.k != c.model.k) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        c.shape_model, ": the shape model uses k = ", shape.config.k, ", the config k = ", c.model.k));
+  }
+  if (shape.topology_hash != dataset.manifest().basis_topology_hash) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(c.shape_model, ": the shape model was trained on another body topology"));
+  }
+  SMD_RETURN_IF_ERROR(ValidateTrainConfig(c));
+  return c;
+}
+
+}  // namespace
+
+absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const BodyModel& body,
+                                          const SpectralBasis& basis, const c10::Device& device,
+                                          bool show_progress, int64_t stop_after) {
+  SMD_RETURN_IF_ERROR(ValidateTrainConfig(input_config));
+  SMD_ASSIGN_OR_RETURN(Dataset dataset, OpenDataset(input_config.dataset));
+  const DatasetManifest& m = dataset.manifest();
+  if (basis.topology_hash != m.basis_topology_hash || body.num_vertices() != m.num_vertices) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        input_config.dataset, ": the dataset was built on another body or basis topology"));
+  }
+  if (basis.k() < input_config.model.k) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("model.k = ", input_config.model.k, " exceeds the basis k = ", basis.k()));
+  }
+  SMD_ASSIGN_OR_RETURN(ShapeModel shape, LoadShapeModel(input_config.shape_model, device));
+  SMD_ASSIGN_OR_RETURN(TrainConfig c, Resolve(input_config, dataset, shape));
+  const std::string config_json = TrainConfigToJson(c);
+  std::filesystem::create_directories(c.out);
+  SMD_RETURN_IF_ERROR(WriteFileAtomically(c.out + "/config.json", config_json + "\n"));
+
+  RunData run;
+  run.config = c;
+  run.device = device;
+  SMD_ASSIGN_OR_RETURN(NormalizationStats stats, dataset.ReadStats());
+  SMD_ASSIGN_OR_RETURN(run.normalizer, Normalizer::FromStats(stats, c.model.k));
+  run.normalizer = run.normalizer.To(device);
+  run.coefficient_weights = CoefficientWeights(run.normalizer);
+  run.num_vertices = body.num_vertices();
+  SMD_ASSIGN_OR_RETURN(run.schedule, NoiseSchedule::Cosine(c.diffusion_steps));
+  spdlog::info("loading {} (train and val splits)", c.dataset);
+  SMD_ASSIGN_OR_RETURN(run.train, MotionTrainingSet::Load(dataset, "train", c.model.k));
+  absl::StatusOr<MotionTrainingSet> val = MotionTrainingSet::Load(dataset, "val", c.model.k);
+  if (val.ok()) {
+    run.val = *std::move(val);
+  } else if (val.status().code() == absl::StatusCode::kFailedPrecondition) {
+    spdlog::warn("{}: no validation split; validation is skipped", c.dataset);
+  } else {
+    return val.status();
+  }
+  run.vocabulary = TextVocabulary::Build(run.train.AllCaptions());
+  run.train_shapes = EmbedSubjects(shape, run.train, device);
+  run.val_shapes = EmbedSubjects(shape, run.val, device);
+  const bool validate = !run.val.samples().empty();
+  spdlog::info("{} train and {} val windows, {} and {} subjects, vocabulary {} words",
+               run.train.samples().size(), run.val.samples().size(),
+               run.train.subjects().size(), run.val.subjects().size(), run.vocabulary.size());
+
+  torch::manual_seed(c.seed);  // initial weights
+  Networks nets;
+  nets.stae = Stae(c.model);
+  nets.dynamic = DynamicEncoder(c.model, run.vocabulary.size());
+  nets.ema_stae = Stae(c.model);
+  nets.ema_dynamic = DynamicEncoder(c.model, run.vocabulary.size());
+  for (torch::nn::Module* mod : {static_cast<torch::nn::Module*>(nets.stae.get()),
+                                 static_cast<torch::nn::Module*>(nets.dynamic.get()),
+                                 static_cast<torch::nn::Module*>(nets.ema_stae.get()),
+                                 static_cast<torch::nn::Module*>(nets.ema_dynamic.get())}) {
+    mod->to(device);
+  }
+  CopyWeights(*nets.ema_stae, *nets.stae);
+  CopyWeights(*nets.ema_dynamic, *nets.dynamic);
+  int64_t parameters = 0;
+  std::vector<torch::Tensor> params = nets.stae->parameters();
+  for (const torch::Tensor& p : nets.dynamic->parameters()) params.push_back(p);
+  for (const torch::Tensor& p : params) parameters += p.numel();
+  spdlog::info("STAE + condition encoders: {:.2f} M parameters", parameters / 1e6);
+
+  std::unique_ptr<torch::optim::Optimizer> opt;
+  if (c.optimizer == "adamw") {
+    opt = std::make_unique<torch::optim::AdamW>(
+        params, torch::optim::AdamWOptions(c.lr).weight_decay(c.weight_decay));
+  } else {
+    opt = std::make_unique<torch::optim::Adam>(params, torch::optim::AdamOptions(c.lr));
+  }
+
+  const std::string checkpoint = c.out + "/" + kCheckpointFileName;
+  TrainReport report;
+  int64_t step = 0;
+  if (std::filesystem::exists(checkpoint)) {
+    SMD_ASSIGN_OR_RETURN(step, LoadCheckpoint(checkpoint, nets, *opt, config_json, device));
+    report.resumed_from = step;
+    spdlog::info("resuming {} at step {}", checkpoint, step);
+  }
+  SMD_ASSIGN_OR_RETURN(MetricsLog log, MetricsLog::Open(c.out + "/" + kMetricsFileName, step));
+
+  ProgressBar bar({.total = c.steps, .unit = "steps", .label = "train", .enabled = show_progress,
+                   .start = step});
+  double interval_loss = 0;
+  int interval_count = 0;
+  auto interval_start = std::chrono::steady_clock::now();
+  const int64_t end = stop_after > 0 ? std::min(c.steps, step + stop_after) : c.steps;
+  absl::Status status = TorchCall("training", [&] {
+    for (; step < end; ++step) {
+      const uint64_t seed = StepSeed(c.seed, step);
+      torch::manual_seed(seed);  // dropout
+      nets.stae->train();
+      nets.dynamic->train();
+      const double lr = LearningRate(c, step);
+      for (auto& group : opt->param_groups()) group.options().set_lr(lr);
+      LossTerms l = StepLosses(run, nets.stae, nets.dynamic, run.train, run.train_shapes, seed, true);
+      opt->zero_grad();
+      l.total.backward();
+      if (c.grad_clip > 0) torch::nn::utils::clip_grad_norm_(params, c.grad_clip);
+      opt->step();
+      UpdateEma(*nets.ema_stae, *nets.stae, c.ema_decay);
+      UpdateEma(*nets.ema_dynamic, *nets.dynamic, c.ema_decay);
+
+      interval_loss += l.total.item<double>();
+      ++interval_count;
+      bar.Add(1);
+      const int64_t done = step + 1;
+      if (done % c.log_every == 0 || done == end) {
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                             interval_start).count();
+        nlohmann::json j = LossJson(l);
+        j["step"] = done;
+        j["lr"] = lr;
+        j["mean_loss"] = interval_loss / interval_count;
+        j["it_per_s"] = interval_count / std::max(seconds, 1e-9);
+        log.Write(j.dump());
+        bar.SetDetail(absl::StrFormat("loss %.4f (diff %.4f mesh %.2e pos %.2e res %.2e)",
+                                      interval_loss / interval_count, l.diffusion.item<double>(),
+                                      l.mesh.item<double>(), l.position.item<double>(),
+                                      l.residual.item<double>()));
+        report.final_loss = interval_loss / interval_count;
+        interval_loss = 0;
+        interval_count = 0;
+        interval_start = std::chrono::steady_clock::now();
+      }
+      if (validate && (done % c.validate_every == 0 || done == c.steps)) {
+        report.validation_loss = Validate(run, nets);
+        log.Write(nlohmann::json({{"step", done}, {"val_loss", report.validation_loss}}).dump());
+      }
+      if (done % c.checkpoint_every == 0 || done == end) {
+        absl::Status s = SaveCheckpoint(checkpoint, nets, *opt, done, config_json);
+        if (!s.ok()) throw std::runtime_error(std::string(s.message()));
+      }
+    }
+  });
+  SMD_RETURN_IF_ERROR(status);
+  bar.Finish();
+  report.steps = step;
+  if (step < c.steps) return report;  // stopped early (stop_after): no bundle yet
+
+  ModelBundle bundle;
+  bundle.config = c.model;
+  bundle.diffusion_steps = c.diffusion_steps;
+  bundle.fps = m.fps;
+  bundle.action_names = m.action_names;
+  if (bundle.action_names.empty()) bundle.action_names = {"none"};
+  bundle.vocabulary = run.vocabulary;
+  bundle.stae = nets.ema_stae;
+  bundle.dynamic = nets.ema_dynamic;
+  bundle.normalizer = run.normalizer;
+  bundle.shape = shape;
+  bundle.body = BundleBody::FromBodyModel(body);
+  bundle.body.body_model_hash = BodyModelHash(body);
+  SMD_ASSIGN_OR_RETURN(bundle.basis, BasisTensor(basis, torch::kCPU, c.model.k));
+  nlohmann::json training = {{"preset", c.preset},
+                             {"dataset", c.dataset},
+                             {"dataset_body_model_id", m.body_model_id},
+                             {"steps", step},
+                             {"final_loss", report.final_loss},
+                             {"validation_loss", report.validation_loss},
+                             {"config", nlohmann::json::parse(config_json)}};
+  bundle.training = training.dump();
+  report.bundle = c.out + "/" + kBundleFileName;
+  SMD_RETURN_IF_ERROR(SaveModelBundle(bundle, report.bundle));
+  spdlog::info("wrote {}", report.bundle);
+  return report;
+}
+
+}  // namespace smd

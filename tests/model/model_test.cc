@@ -1,0 +1,286 @@
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "core/geometry/primitives.h"
+#include "core/model/dynamic_encoder.h"
+#include "core/model/model_bundle.h"
+#include "core/model/motion_generator.h"
+#include "core/model/stae.h"
+#include "core/model/text_vocabulary.h"
+#include "core/spectral/tensor_transform.h"
+#include "core/util/file_util.h"
+#include "tests/testing/procedural_bodies.h"
+
+namespace smd {
+namespace {
+
+StaeConfig TinyConfig() {
+  StaeConfig c;
+  c.k = 8;
+  c.latent = 32;
+  c.heads = 4;
+  c.layers = 2;
+  c.feedforward = 64;
+  c.dropout = 0.1f;
+  c.max_frames = 16;
+  c.codec = {8, 8, 8, 4, 3};
+  c.shape_dim = 16;
+  c.num_actions = 3;
+  c.text_width = 16;
+  c.text_layers = 1;
+  c.text_heads = 2;
+  c.text_max_tokens = 8;
+  return c;
+}
+
+StaeInput RandomInput(const StaeConfig& c, int B, int F) {
+  StaeInput in;
+  in.x_t = torch::randn({B, F, c.k + 2, 3});
+  in.t = torch::randint(1, 1000, {B}, torch::kInt64);
+  in.frame_mask = torch::ones({B, F}, torch::kBool);
+  in.dynamic = torch::randn({B, c.latent});
+  in.keep_dynamic = torch::ones({B}, torch::kBool);
+  in.shape = torch::randn({B, c.shape_dim});
+  in.keep_shape = torch::ones({B}, torch::kBool);
+  return in;
+}
+
+TEST(Stae, ForwardShape) {
+  torch::manual_seed(0);
+  StaeConfig c = TinyConfig();
+  Stae stae(c);
+  torch::Tensor out = stae->forward(RandomInput(c, 3, 11));
+  EXPECT_EQ(out.sizes(), torch::IntArrayRef({3, 11, c.k + 2, 3}));
+  EXPECT_TRUE(out.isfinite().all().item<bool>());
+}
+
+TEST(Stae, RefusesTooManyFramesOrRows) {
+  StaeConfig c = TinyConfig();
+  Stae stae(c);
+  EXPECT_THROW(stae->forward(RandomInput(c, 1, c.max_frames + 1)), c10::Error);
+  StaeConfig other = c;
+  other.k = 9;
+  EXPECT_THROW(stae->forward(RandomInput(other, 1, 4)), c10::Error);
+}
+
+TEST(Stae, PaddedFramesDoNotChangeValidFrames) {
+  torch::manual_seed(1);
+  StaeConfig c = TinyConfig();
+  Stae stae(c);
+  stae->eval();
+  torch::NoGradGuard no_grad;
+  StaeInput short_in = RandomInput(c, 1, 9);
+  StaeInput padded = short_in;
+  padded.x_t = torch::cat({short_in.x_t, 100 * torch::randn({1, 5, c.k + 2, 3})}, 1);
+  padded.frame_mask = torch::cat({short_in.frame_mask, torch::zeros({1, 5}, torch::kBool)}, 1);
+  torch::Tensor a = stae->forward(short_in);
+  torch::Tensor b = stae->forward(padded).slice(1, 0, 9);
+  EXPECT_TRUE(torch::allclose(a, b, 1e-4, 1e-5)) << (a - b).abs().max().item<float>();
+}
+
+TEST(Stae, MaskedConditionsUseTheNullEmbedding) {
+  torch::manual_seed(2);
+  StaeConfig c = TinyConfig();
+  Stae stae(c);
+  stae->eval();
+  torch::NoGradGuard no_grad;
+  StaeInput in = RandomInput(c, 1, 6);
+  in.keep_dynamic.fill_(false);
+  in.keep_shape.fill_(false);
+  StaeInput other = in;
+  other.dynamic = torch::randn_like(in.dynamic);
+  other.shape = torch::randn_like(in.shape);
+  // Masked conditions are ignored, whatever their value.
+  EXPECT_TRUE(torch::allclose(stae->forward(in), stae->forward(other)));
+  other.keep_dynamic.fill_(true);
+  EXPECT_FALSE(torch::allclose(stae->forward(in), stae->forward(other)));
+}
+
+TEST(TextVocabulary, BuildsDeterministicallyWithUnknownWords) {
+  TextVocabulary v = TextVocabulary::Build({"A person walks forward.", "a person runs", "walks"});
+  EXPECT_EQ(v.size(), 2 + 5);
+  EXPECT_EQ(v.words()[0], "a");  // most frequent first, then alphabetical
+  std::vector<int64_t> ids = v.Encode("A PERSON dances", 8);
+  ASSERT_EQ(ids.size(), 3u);
+  EXPECT_EQ(ids[2], TextVocabulary::kUnknown);
+  EXPECT_EQ(v.CountUnknown("a person dances wildly"), 2);
+  EXPECT_EQ(v.Encode("", 8), std::vector<int64_t>({TextVocabulary::kUnknown}));
+  EXPECT_EQ(v.Encode("a a a a a", 3).size(), 3u);
+  EXPECT_EQ(TokenizeCaption("he's   jumping-jacks!"),
+            std::vector<std::string>({"he's", "jumping", "jacks"}));
+  EXPECT_FALSE(TextVocabulary::FromWords({"a", "a"}).ok());
+}
+
+TEST(DynamicEncoder, TextEmbeddingIgnoresPadding) {
+  torch::manual_seed(3);
+  StaeConfig c = TinyConfig();
+  DynamicEncoder enc(c, 20);
+  enc->eval();
+  torch::NoGradGuard no_grad;
+  torch::Tensor alone = enc->EncodeTokens(torch::tensor({{5, 6, 7}}, torch::kInt64));
+  torch::Tensor batch = enc->EncodeTokens(torch::tensor({{5, 6, 7, 0, 0}, {8, 9, 10, 11, 12}}, torch::kInt64));
+  EXPECT_TRUE(torch::allclose(alone[0], batch[0], 1e-4, 1e-5));
+  EXPECT_EQ(enc->EncodeActions(torch::tensor({0, 2}, torch::kInt64)).sizes(),
+            torch::IntArrayRef({2, c.latent}));
+}
+
+// A bundle with untrained weights on the small procedural body: enough to test the
+// plumbing (guidance rows, save and load, checks).
+ModelBundle TinyBundle() {
+  const BodyModel& body = testing::SharedProceduralBody(2000);
+  StaeConfig c = TinyConfig();
+  ModelBundle b;
+  b.config = c;
+  b.diffusion_steps = 100;
+  b.fps = 20;
+  b.action_names = {"walk", "run", "jump"};
+  b.vocabulary = TextVocabulary::Build({"a person walks forward", "a person runs"});
+  b.stae = Stae(c);
+  b.dynamic = DynamicEncoder(c, b.vocabulary.size());
+  b.stae->eval();
+  b.dynamic->eval();
+  b.normalizer = *Normalizer::FromTensors(torch::zeros({c.k + 2, 3}), torch::ones({c.k + 2, 3}));
+  b.shape.config.k = c.k;
+  b.shape.config.latent = c.shape_dim;
+  b.shape.config.codec = c.codec;
+  b.shape.net = ShapeAutoencoder(b.shape.config);
+  b.shape.net->eval();
+  b.shape.mean = torch::zeros({c.k, 3});
+  b.shape.std = torch::ones({c.k, 3});
+  b.body = BundleBody::FromBodyModel(body);
+  b.shape.topology_hash = b.body.topology_hash;
+  b.shape.body_model_id = body.id;
+  absl::StatusOr<SpectralBasis> basis = ComputeSpectralBasis(body.TemplateMesh(), {.k = c.k});
+  EXPECT_TRUE(basis.ok());
+  b.basis = *BasisTensor(*basis, torch::kCPU);
+  return b;
+}
+
+TEST(MotionGenerator, GuidanceZeroIsUnconditionalAndOneZeroIsDynamicOnly) {
+  torch::manual_seed(4);
+  ModelBundle bundle = TinyBundle();
+  MotionGenerator gen(&bundle);
+  torch::NoGradGuard no_grad;
+  const StaeConfig& c = bundle.config;
+  torch::Tensor x = torch::randn({2, 7, c.k + 2, 3});
+  torch::Tensor z_d = torch::randn({2, c.latent}), z_s = torch::randn({2, c.shape_dim});
+  torch::Tensor mask = torch::ones({2, 7}, torch::kBool);
+  auto direct = [&](bool keep_d, bool keep_s) {
+    StaeInput in;
+    in.x_t = x;
+    in.t = torch::full({2}, 37, torch::kInt64);
+    in.frame_mask = mask;
+    in.dynamic = z_d;
+    in.keep_dynamic = torch::full({2}, keep_d, torch::kBool);
+    in.shape = z_s;
+    in.keep_shape = torch::full({2}, keep_s, torch::kBool);
+    return bundle.stae->forward(in);
+  };
+  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {0, 0}), direct(false, false), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {1, 0}), direct(true, false), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {0, 1}), direct(false, true), 1e-5, 1e-6));
+  torch::Tensor u = direct(false, false), d = direct(true, false), s = direct(false, true);
+  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {0.85f, 0.7f}),
+                              u + 0.85 * (d - u) + 0.7 * (s - u), 1e-4, 1e-5));
+}
+
+TEST(MotionGenerator, SameSeedSameMotionAndWorldSpaceOutput) {
+  torch::manual_seed(5);
+  ModelBundle bundle = TinyBundle();
+  MotionGenerator gen(&bundle);
+  const Mesh mesh = bundle.body.TemplateMesh();
+  torch::Tensor z_s = *gen.ShapeEmbedding(mesh.vertices);
+  torch::Tensor z_d = *gen.TextEmbedding("a person walks forward");
+  GenerateOptions o;
+  o.frames = 12;
+  o.seed = 7;
+  o.sampler = {SamplerKind::kDdim, 5};
+  torch::Tensor a = *gen.Generate(z_d, z_s, o);
+  torch::Tensor b = *gen.Generate(z_d, z_s, o);
+  EXPECT_TRUE(torch::equal(a, b));
+  o.seed = 8;
+  EXPECT_FALSE(torch::equal(a, *gen.Generate(z_d, z_s, o)));
+  EXPECT_EQ(a.sizes(), torch::IntArrayRef({12, bundle.config.k + 2, 3}));
+  MeshMotion m = ToMeshMotion(bundle, a);
+  EXPECT_EQ(m.num_frames(), 12);
+  EXPECT_EQ(m.num_vertices(), bundle.body.num_vertices());
+  EXPECT_EQ(m.num_joints(), static_cast<int>(bundle.body.parents.size()));
+
+  o.frames = bundle.config.max_frames + 1;
+  EXPECT_EQ(gen.Generate(z_d, z_s, o).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(gen.TextEmbedding("  ").status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(gen.ActionEmbedding("fly").status().code(), absl::StatusCode::kInvalidArgument);
+  Vertices bad = mesh.vertices;
+  bad(3, 1) = std::nanf("");
+  EXPECT_EQ(gen.ShapeEmbedding(bad).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(gen.ShapeEmbedding(bad.topRows(10)).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(WorldVertices, AppliesRootRotationAndTranslation) {
+  ModelBundle bundle = TinyBundle();
+  const int k = bundle.config.k;
+  torch::Tensor x0 = torch::zeros({1, k + 2, 3});
+  x0[0][0] = torch::tensor({0.3f, 0.1f, -0.2f});
+  torch::Tensor still = WorldVertices(bundle, x0);
+  x0[0][k] = torch::tensor({0.0f, static_cast<float>(M_PI / 2), 0.0f});  // 90 degrees about +Y
+  x0[0][k + 1] = torch::tensor({1.0f, 0.9f, 2.0f});
+  torch::Tensor moved = WorldVertices(bundle, x0);
+  // (x, y, z) -> (z, y, -x), then translated.
+  torch::Tensor expected = torch::stack({still.select(2, 2) + 1, still.select(2, 1) + 0.9,
+                                         -still.select(2, 0) + 2}, 2);
+  EXPECT_TRUE(torch::allclose(moved, expected, 1e-4, 1e-5));
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::path(::testing::TempDir()) / name).string();
+}
+
+TEST(ModelBundle, SavesAndLoadsExactly) {
+  torch::manual_seed(6);
+  ModelBundle bundle = TinyBundle();
+  const std::string path = TempPath("tiny.smdmodel");
+  ASSERT_TRUE(SaveModelBundle(bundle, path).ok());
+  absl::StatusOr<ModelBundle> loaded = LoadModelBundle(path, torch::kCPU);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_EQ(loaded->action_names, bundle.action_names);
+  EXPECT_EQ(loaded->vocabulary.words(), bundle.vocabulary.words());
+  EXPECT_EQ(loaded->body.topology_hash, bundle.body.topology_hash);
+  torch::NoGradGuard no_grad;
+  StaeInput in = RandomInput(bundle.config, 1, 5);
+  EXPECT_TRUE(torch::equal(bundle.stae->forward(in), loaded->stae->forward(in)));
+  torch::Tensor c = torch::randn({2, bundle.config.k, 3});
+  EXPECT_TRUE(torch::equal(bundle.shape.Embed(c), loaded->shape.Embed(c)));
+}
+
+TEST(ModelBundle, DetectsCorruptionAndRejectsAnotherTopology) {
+  ModelBundle bundle = TinyBundle();
+  const std::string path = TempPath("corrupt.smdmodel");
+  ASSERT_TRUE(SaveModelBundle(bundle, path).ok());
+  std::string bytes = *ReadFileToString(path);
+  bytes[bytes.size() / 2] ^= 0x20;
+  ASSERT_TRUE(WriteFileAtomically(path, bytes).ok());
+  EXPECT_EQ(LoadModelBundle(path, torch::kCPU).status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_EQ(LoadModelBundle(TempPath("missing.smdmodel"), torch::kCPU).status().code(),
+            absl::StatusCode::kNotFound);
+
+  EXPECT_TRUE(CheckBundleTopology(bundle, bundle.body.TemplateMesh()).ok());
+  Mesh sphere = MakeIcosphere(3);
+  absl::Status other = CheckBundleTopology(bundle, sphere);
+  EXPECT_EQ(other.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_NE(other.message().find("topology"), std::string::npos) << other;
+  // Same vertex count, different faces: still refused.
+  Mesh rewired = bundle.body.TemplateMesh();
+  rewired.faces(0, 2) = rewired.faces(rewired.faces.rows() / 2, 0);
+  EXPECT_EQ(CheckBundleTopology(bundle, rewired).code(), absl::StatusCode::kFailedPrecondition);
+
+  // A bundle whose shape model was trained for another body is refused at load.
+  ModelBundle mixed = TinyBundle();
+  mixed.shape.topology_hash ^= 1;
+  ASSERT_TRUE(SaveModelBundle(mixed, path).ok());
+  EXPECT_EQ(LoadModelBundle(path, torch::kCPU).status().code(), absl::StatusCode::kDataLoss);
+}
+
+}  // namespace
+}  // namespace smd

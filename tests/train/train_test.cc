@@ -1,0 +1,277 @@
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include "core/data/dataset_builder.h"
+#include "core/data/motion_source.h"
+#include "core/model/model_bundle.h"
+#include "core/model/motion_generator.h"
+#include "core/spectral/tensor_transform.h"
+#include "core/train/losses.h"
+#include "core/train/shape_trainer.h"
+#include "core/train/train_config.h"
+#include "core/train/trainer.h"
+#include "core/util/file_util.h"
+#include "tests/data/sine_motion.h"
+#include "tests/testing/procedural_bodies.h"
+
+namespace smd {
+namespace {
+
+std::string TempDir(const std::string& name) {
+  const std::string dir = (std::filesystem::path(::testing::TempDir()) / ("smd_train_" + name)).string();
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+constexpr int kK = 16;
+
+// A small dataset (sine clips on the 2,000-vertex procedural body, k = 16) and a shape
+// model trained on it, built once per test binary.
+struct Fixture {
+  const BodyModel* body = nullptr;
+  SpectralBasis basis;
+  std::string dataset, shape_model;
+  std::string four_clips;  // 4 one-window clips of 4 subjects, all in the train split
+};
+
+const Fixture& Shared() {
+  static const Fixture* f = [] {
+    auto* out = new Fixture;
+    out->body = &testing::SharedProceduralBody(2000);
+    out->basis = *ComputeSpectralBasis(out->body->TemplateMesh(), {.k = kK});
+    out->dataset = TempDir("dataset");
+    const BodyModel& body = *out->body;
+    CallbackMotionSource source(
+        "sine", 8,
+        [&body](int64_t i) -> absl::StatusOr<MotionClip> {
+          return testing::MakeSineClip(body, static_cast<int>(i / 2), static_cast<int>(i % 2), 40, 20);
+        },
+        {"wave", "sway"});
+    DatasetBuildOptions o;
+    o.out_dir = out->dataset;
+    o.k = kK;
+    o.window = 20;
+    o.stride = 10;
+    o.mirror = true;
+    o.progress = false;
+    o.split_ratios = {0.5, 0.25, 0.25};
+    absl::StatusOr<DatasetBuildReport> r = BuildDataset(body, out->basis, source, o);
+    EXPECT_TRUE(r.ok()) << r.status();
+    ShapeTrainConfig sc;
+    sc.dataset = out->dataset;
+    sc.out = TempDir("shape");
+    sc.model.k = kK;
+    sc.model.latent = 16;
+    sc.model.codec = {8, 8, 8, 4, 3};
+    sc.bodies_per_batch = 4;
+    sc.steps = 40;
+    sc.log_every = 10;
+    absl::StatusOr<ShapeTrainReport> shape = TrainShapeModel(sc, torch::kCPU, false);
+    EXPECT_TRUE(shape.ok()) << shape.status();
+    out->shape_model = shape.ok() ? shape->model : "";
+
+    out->four_clips = TempDir("four_clips");
+    CallbackMotionSource four(
+        "sine4", 4,
+        [&body](int64_t i) -> absl::StatusOr<MotionClip> {
+          return testing::MakeSineClip(body, static_cast<int>(i), 0, 20, 20);
+        },
+        {"wave"});
+    o.out_dir = out->four_clips;
+    o.mirror = false;
+    o.split_ratios = {1, 0, 0};
+    absl::StatusOr<DatasetBuildReport> r4 = BuildDataset(body, out->basis, four, o);
+    EXPECT_TRUE(r4.ok()) << r4.status();
+    return out;
+  }();
+  return *f;
+}
+
+TrainConfig TinyTrainConfig(const std::string& out) {
+  const Fixture& fx = Shared();
+  TrainConfig c;
+  c.dataset = fx.dataset;
+  c.shape_model = fx.shape_model;
+  c.out = out;
+  c.model.k = kK;
+  c.model.latent = 32;
+  c.model.heads = 4;
+  c.model.layers = 2;
+  c.model.feedforward = 64;
+  c.model.dropout = 0;
+  c.model.max_frames = 20;
+  c.model.codec = {8, 8, 8, 4, 3};
+  c.model.text_width = 16;
+  c.model.text_layers = 1;
+  c.model.text_heads = 2;
+  c.diffusion_steps = 100;
+  c.batch = 4;
+  c.min_frames = 20;
+  c.max_frames = 20;
+  c.warmup_steps = 10;
+  c.lr = 2e-3f;
+  c.checkpoint_every = 10;
+  c.validate_every = 50;
+  c.validation_batches = 2;
+  c.log_every = 5;
+  return c;
+}
+
+// The canonical-mesh loss computed through Parseval equals decoding both coefficient sets
+// with the basis and comparing the meshes vertex by vertex.
+TEST(Losses, CanonicalMeshLossEqualsExplicitDecoding) {
+  const Fixture& fx = Shared();
+  torch::Tensor U = *BasisTensor(fx.basis, torch::kCPU);  // [N, k]
+  torch::manual_seed(0);
+  torch::Tensor pred = 0.1 * torch::randn({2, 5, kK, 3}), target = 0.1 * torch::randn({2, 5, kK, 3});
+  torch::Tensor mask = torch::ones({2, 5}, torch::kBool);
+  mask[1][4] = false;
+  const int N = fx.body->num_vertices();
+  torch::Tensor mesh_pred = U.matmul(pred), mesh_target = U.matmul(target);  // [2, 5, N, 3]
+  torch::Tensor per_frame = (mesh_pred - mesh_target).square().sum({2, 3}) / (3.0 * N);
+  torch::Tensor explicit_loss = (per_frame * mask).sum() / mask.sum();
+  torch::Tensor parseval = CanonicalMeshLoss(pred, target, mask, N);
+  EXPECT_NEAR(parseval.item<double>(), explicit_loss.item<double>(),
+              1e-5 * explicit_loss.item<double>());
+}
+
+TEST(Losses, ZeroForAPerfectPredictionAndBlindToPadding) {
+  const int k = 4;
+  Normalizer n = *Normalizer::FromTensors(torch::zeros({k + 2, 3}), 2 * torch::ones({k + 2, 3}));
+  torch::manual_seed(1);
+  torch::Tensor target = torch::randn({2, 6, k + 2, 3});
+  torch::Tensor mask = torch::ones({2, 6}, torch::kBool);
+  mask[0].slice(0, 4).fill_(false);
+  LossTerms same = ComputeLosses(target, target, mask, n, CoefficientWeights(n), 100, {});
+  EXPECT_EQ(same.total.item<float>(), 0.0f);
+  torch::Tensor pred = target + 0.1 * torch::randn_like(target);
+  LossTerms a = ComputeLosses(pred, target, mask, n, CoefficientWeights(n), 100, {});
+  torch::Tensor changed = pred.clone();
+  changed[0].slice(0, 4).add_(50.0);  // only padded frames
+  LossTerms b = ComputeLosses(changed, target, mask, n, CoefficientWeights(n), 100, {});
+  EXPECT_GT(a.total.item<float>(), 0);
+  EXPECT_FLOAT_EQ(a.total.item<float>(), b.total.item<float>());
+  for (const torch::Tensor& term : {a.diffusion, a.coefficient, a.mesh, a.position, a.residual}) {
+    EXPECT_GT(term.item<float>(), 0);
+  }
+}
+
+TEST(TrainConfig, PresetsAndStrictParsing) {
+  TrainConfig paper = *TrainPreset("paper");
+  EXPECT_EQ(paper.model.k, 1024);
+  EXPECT_EQ(paper.model.latent, 256);
+  EXPECT_EQ(paper.model.heads, 8);
+  EXPECT_FLOAT_EQ(paper.model.dropout, 0.2f);
+  EXPECT_FLOAT_EQ(paper.lr, 1e-4f);
+  EXPECT_EQ(paper.batch, 32);
+  EXPECT_FLOAT_EQ(paper.weights.position, 50);
+  EXPECT_FLOAT_EQ(paper.weights.residual, 1e4);
+  absl::StatusOr<TrainConfig> c =
+      ParseTrainConfig(R"({"preset": "paper", "steps": 7, "model": {"layers": 3}})", "t.json");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->steps, 7);
+  EXPECT_EQ(c->model.layers, 3);
+  EXPECT_EQ(c->model.k, 1024);
+  absl::StatusOr<TrainConfig> typo = ParseTrainConfig(R"({"setps": 7})", "t.json");
+  EXPECT_EQ(typo.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(typo.status().message().find("setps"), std::string::npos);
+  EXPECT_FALSE(ParseTrainConfig(R"({"model": {"latent": 30, "heads": 4}})", "t.json").ok());
+  EXPECT_FALSE(ParseTrainConfig(R"({"preset": "gpu"})", "t.json").ok());
+  EXPECT_FALSE(ParseTrainConfig(R"({"lr": "fast"})", "t.json").ok());
+  // A round trip through JSON keeps every field.
+  EXPECT_EQ(TrainConfigToJson(*ParseTrainConfig(TrainConfigToJson(paper), "x")), TrainConfigToJson(paper));
+}
+
+std::vector<double> Losses(const std::string& metrics) {
+  std::vector<double> out;
+  std::ifstream in(metrics);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    if (j.contains("mean_loss")) out.push_back(j["mean_loss"].get<double>());
+  }
+  return out;
+}
+
+// A tiny model overfits the handful of training windows: the loss falls at least tenfold.
+TEST(Trainer, TinyModelOverfitsAFewClips) {
+  const Fixture& fx = Shared();
+  TrainConfig c = TinyTrainConfig(TempDir("overfit"));
+  c.dataset = fx.four_clips;
+  c.steps = 400;
+  // Every condition kept, so (subject, action) names one window and the x0 prediction can
+  // become exact even at high noise.
+  c.drop_dynamic = 0;
+  c.drop_shape = 0;
+  c.text_fraction = 0;
+  c.checkpoint_every = 400;
+  c.log_every = 20;
+  absl::StatusOr<TrainReport> r = TrainDenoiser(c, *fx.body, fx.basis, torch::kCPU, false);
+  ASSERT_TRUE(r.ok()) << r.status();
+  std::vector<double> losses = Losses(c.out + "/" + kMetricsFileName);
+  ASSERT_GE(losses.size(), 10u);
+  EXPECT_LT(losses.back() * 10, losses.front()) << losses.front() << " -> " << losses.back();
+  ASSERT_TRUE(std::filesystem::exists(r->bundle));
+
+  // The bundle it wrote loads and generates.
+  absl::StatusOr<ModelBundle> bundle = LoadModelBundle(r->bundle, torch::kCPU);
+  ASSERT_TRUE(bundle.ok()) << bundle.status();
+  MotionGenerator gen(&*bundle);
+  torch::Tensor z_s = *gen.ShapeEmbedding(bundle->body.TemplateMesh().vertices);
+  torch::Tensor z_d = *gen.ActionEmbedding("wave");
+  GenerateOptions o;
+  o.frames = 20;
+  o.sampler = {SamplerKind::kDdim, 10};
+  absl::StatusOr<torch::Tensor> x0 = gen.Generate(z_d, z_s, o);
+  ASSERT_TRUE(x0.ok()) << x0.status();
+  EXPECT_TRUE(x0->isfinite().all().item<bool>());
+}
+
+// Stopping and resuming from the checkpoint gives exactly the weights of an uninterrupted run.
+TEST(Trainer, ResumeIsExact) {
+  const Fixture& fx = Shared();
+  TrainConfig straight = TinyTrainConfig(TempDir("straight"));
+  straight.steps = 20;
+  ASSERT_TRUE(TrainDenoiser(straight, *fx.body, fx.basis, torch::kCPU, false).ok());
+
+  TrainConfig resumed = straight;
+  resumed.out = TempDir("resumed");
+  absl::StatusOr<TrainReport> first = TrainDenoiser(resumed, *fx.body, fx.basis, torch::kCPU, false, 10);
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_EQ(first->steps, 10);
+  EXPECT_TRUE(first->bundle.empty());
+  absl::StatusOr<TrainReport> second = TrainDenoiser(resumed, *fx.body, fx.basis, torch::kCPU, false);
+  ASSERT_TRUE(second.ok()) << second.status();
+  EXPECT_EQ(second->resumed_from, 10);
+
+  ModelBundle a = *LoadModelBundle(straight.out + "/" + kBundleFileName, torch::kCPU);
+  ModelBundle b = *LoadModelBundle(resumed.out + "/" + kBundleFileName, torch::kCPU);
+  auto pa = a.stae->named_parameters(), pb = b.stae->named_parameters();
+  for (const auto& p : pa) EXPECT_TRUE(torch::equal(p.value(), pb[p.key()])) << p.key();
+  EXPECT_EQ(Losses(straight.out + "/" + kMetricsFileName),
+            Losses(resumed.out + "/" + kMetricsFileName));
+
+  // Resuming under another config is refused instead of silently mixing runs.
+  TrainConfig other = resumed;
+  other.lr = 1e-5f;
+  EXPECT_EQ(TrainDenoiser(other, *fx.body, fx.basis, torch::kCPU, false).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+}
+
+TEST(ShapeTrainer, WritesAModelThatLoads) {
+  const Fixture& fx = Shared();
+  absl::StatusOr<ShapeModel> m = LoadShapeModel(fx.shape_model, torch::kCPU);
+  ASSERT_TRUE(m.ok()) << m.status();
+  EXPECT_EQ(m->config.k, kK);
+  std::string bytes = *ReadFileToString(fx.shape_model);
+  bytes[bytes.size() / 3] ^= 1;
+  const std::string broken = TempDir("broken") + ".smdshape";
+  ASSERT_TRUE(WriteFileAtomically(broken, bytes).ok());
+  EXPECT_EQ(LoadShapeModel(broken, torch::kCPU).status().code(), absl::StatusCode::kDataLoss);
+}
+
+}  // namespace
+}  // namespace smd

@@ -1,0 +1,126 @@
+// `smd generate`: a motion from the bundled (or any) model, offline, no server.
+//
+//   smd generate --model models/smd-default.smdmodel --mesh body.obj
+//                --text "a person walks forward" --frames 60 --seed 1 --out out/walk/
+//   smd generate ... --action jump --sampler ddpm --steps 100 --out out/jump.npz
+//
+// Output: an OBJ sequence (DIR/frame_000.obj ...) or an .npz (core/export/motion_npz.h),
+// in world space with the root rotation and translation re-applied.
+#include <ATen/Parallel.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "core/export/motion_npz.h"
+#include "core/geometry/mesh_io.h"
+#include "core/geometry/obj_sequence.h"
+#include "core/model/model_bundle.h"
+#include "core/model/motion_generator.h"
+#include "core/util/device.h"
+#include "core/util/status_macros.h"
+#include "spdlog/spdlog.h"
+#include "tools/smd/commands.h"
+
+namespace smd::tools {
+namespace {
+
+struct GenerateArgs {
+  std::string model = "models/smd-default.smdmodel";
+  std::string mesh;  // empty: the model body's template
+  std::string text, action;
+  int frames = 60;
+  double seconds = 0;
+  uint64_t seed = 0;
+  std::string sampler = "ddim";
+  int steps = 50;
+  float guidance_dynamic = 0.85f, guidance_shape = 0.7f;
+  int k_prime = 0;
+  std::string out;
+  std::string device = "cpu";
+};
+
+absl::Status RunGenerate(const GenerateArgs& args) {
+  if (args.out.empty()) return absl::InvalidArgumentError("--out DIR/ or FILE.npz is required");
+  if (args.text.empty() == args.action.empty()) {
+    return absl::InvalidArgumentError("give exactly one of --text and --action");
+  }
+  SMD_ASSIGN_OR_RETURN(c10::Device device, ParseDevice(args.device));
+  SMD_ASSIGN_OR_RETURN(ModelBundle bundle, LoadModelBundle(args.model, device));
+  Mesh mesh;
+  if (args.mesh.empty()) {
+    mesh = bundle.body.TemplateMesh();
+  } else {
+    SMD_ASSIGN_OR_RETURN(mesh, ReadMesh(args.mesh));
+    absl::Status topology = CheckBundleTopology(bundle, mesh);
+    if (!topology.ok()) return absl::InvalidArgumentError(absl::StrCat(args.mesh, ": ", topology.message()));
+  }
+  GenerateOptions options;
+  options.frames = args.seconds > 0 ? static_cast<int>(std::lround(args.seconds * bundle.fps)) : args.frames;
+  options.seed = args.seed;
+  SMD_ASSIGN_OR_RETURN(options.sampler.kind, ParseSamplerKind(args.sampler));
+  options.sampler.steps = args.steps;
+  options.guidance = {args.guidance_dynamic, args.guidance_shape};
+
+  MotionGenerator generator(&bundle);
+  const auto start = std::chrono::steady_clock::now();
+  SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, generator.ShapeEmbedding(mesh.vertices));
+  torch::Tensor z_d;
+  if (!args.text.empty()) {
+    if (int unknown = bundle.vocabulary.CountUnknown(args.text); unknown > 0) {
+      spdlog::warn("{} word(s) of the text are not in the model's vocabulary and carry no meaning",
+                   unknown);
+    }
+    SMD_ASSIGN_OR_RETURN(z_d, generator.TextEmbedding(args.text));
+  } else {
+    SMD_ASSIGN_OR_RETURN(z_d, generator.ActionEmbedding(args.action));
+  }
+  SMD_ASSIGN_OR_RETURN(torch::Tensor x0, generator.Generate(z_d, z_s, options));
+  MeshMotion motion = ToMeshMotion(bundle, x0, args.k_prime);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (absl::EndsWith(args.out, ".npz")) {
+    SMD_RETURN_IF_ERROR(WriteMotionNpz(motion, args.out));
+  } else {
+    SMD_RETURN_IF_ERROR(WriteObjSequence(motion.vertices, motion.faces, args.out).status());
+  }
+  std::printf("generated %d frames at %.0f fps (%s-%d, guidance %.2f/%.2f, seed %llu) in %.2f s -> %s\n",
+              motion.num_frames(), motion.fps, args.sampler.c_str(), args.steps,
+              args.guidance_dynamic, args.guidance_shape,
+              static_cast<unsigned long long>(args.seed), seconds, args.out.c_str());
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+void AddGenerateCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<GenerateArgs>();
+  CLI::App* cmd = app.add_subcommand("generate", "generate a motion with a trained model");
+  cmd->add_option("--model", args->model, "model bundle (.smdmodel)")->capture_default_str();
+  cmd->add_option("--mesh", args->mesh, "target body mesh (.obj/.ply) in the model's topology, any pose; default: the model body's template");
+  cmd->add_option("--text", args->text, "what the body does, e.g. \"a person walks forward\"");
+  cmd->add_option("--action", args->action, "an action class instead of a text");
+  cmd->add_option("--frames", args->frames, "motion length in frames")->capture_default_str();
+  cmd->add_option("--seconds", args->seconds, "motion length in seconds (overrides --frames)");
+  cmd->add_option("--seed", args->seed, "seed: same inputs and seed, same motion")->capture_default_str();
+  cmd->add_option("--sampler", args->sampler, "ddpm|ddim")->check(CLI::IsMember({"ddpm", "ddim"}))->capture_default_str();
+  cmd->add_option("--steps", args->steps, "denoising steps (<= the model's T)")->capture_default_str();
+  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d, text/action guidance")->capture_default_str();
+  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s, shape guidance")->capture_default_str();
+  cmd->add_option("--k-prime", args->k_prime, "decode with only the first k' coefficients (level of detail)");
+  cmd->add_option("--out", args->out, "DIR/ for an OBJ sequence, or FILE.npz")->required();
+  cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
+  cmd->callback([args, exit_code] {
+    absl::Status status = RunGenerate(*args);
+    if (!status.ok()) {
+      spdlog::error("{}", std::string(status.message()));
+      *exit_code = 1;
+    }
+  });
+}
+
+}  // namespace smd::tools
