@@ -3,7 +3,6 @@
 // feet planted and on the ground (physical metrics); body shape conditions the motion.
 #include "core/motion/procedural_motion.h"
 
-#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -155,13 +154,33 @@ struct SmoothnessReport {
   bool finite = true;
 };
 
+// The root's rotation (axis-angle) with its heading removed: its tilt expressed in the
+// heading frame. The root carries the heading (a yaw about +Y, free) and the trunk tilt,
+// and the raw axis-angle mixes the two: a 1.3 rad crawl pitch at heading pi shows as a Z
+// component of ~1.3, far outside the root's +-0.6 roll range, although the tilt is a
+// pitch. Swing-twist decomposition of the inverse, q^-1 = swing * twist(Y), gives
+// q = twist^-1 * swing^-1, i.e. heading twist^-1 applied after tilt swing^-1; the tilt's
+// axis is horizontal, so its Y component is 0 and X (pitch) and Z (roll) are checked.
+Eigen::Vector3f RootTiltInHeadingFrame(const MotionClip& clip, int f) {
+  const Eigen::Quaternionf q = Quat(clip, f, 0);
+  const Eigen::Quaternionf inv = q.conjugate();
+  Eigen::Quaternionf twist(inv.w(), 0, inv.y(), 0);
+  // Undefined only for a half turn about a horizontal axis (upside down), then no yaw.
+  if (twist.norm() < 1e-6f) twist = Eigen::Quaternionf::Identity();
+  twist.normalize();
+  const Eigen::AngleAxisf tilt(twist * q);
+  return tilt.angle() * tilt.axis();
+}
+
 SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
   SmoothnessReport r;
   const std::array<JointLimit, 24>& limits = ProceduralJointLimits();
   for (int f = 0; f < clip.num_frames(); ++f) {
+    const Eigen::Vector3f root_tilt = RootTiltInHeadingFrame(clip, f);
     for (int j = 0; j < 24; ++j) {
       for (int c = 0; c < 3; ++c) {
-        const float x = clip.joint_rotations(f, 3 * j + c);
+        // The root's limits bound its tilt, not its heading (see RootTiltInHeadingFrame).
+        const float x = j == 0 ? root_tilt(c) : clip.joint_rotations(f, 3 * j + c);
         if (!std::isfinite(x)) r.finite = false;
         if (x < limits[j].min(c) - 1e-4f || x > limits[j].max(c) + 1e-4f) {
           if (r.limit_violations++ == 0) {
@@ -197,13 +216,12 @@ SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
 // because the stance IK knee itself changes at ~0.5 rad/frame right after heel strike),
 // and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad; kick seed
 // 3 step 0.63 / accel 0.40 at the kicking hip (three kicks in 3.6 s); jumping_jacks seed
-// 1 accel 0.34 at the knee on landing. crawl is smooth (step 0.29, accel 0.25) and
-// skipped only for the root limit: its root holds the heading, and at headings near pi
-// the 1.2-1.45 rad trunk pitch shows as an axis-angle Z component of 1.2-1.4 against the
-// root's +-0.6. The bounds are right; the generators must change.
+// 1 accel 0.34 at the knee on landing. The bounds are right; the generators must change.
+// (crawl, smooth at step 0.29 / accel 0.25, failed only the root limit on the raw
+// axis-angle; the root is now checked on its tilt in the heading frame and crawl holds.)
 bool KnownNotSmooth(Action action) {
   switch (action) {
-    case Action::kWalk: case Action::kRun: case Action::kKick: case Action::kCrawl:
+    case Action::kWalk: case Action::kRun: case Action::kKick:
     case Action::kJumpingJacks:
       return true;
     default:
@@ -410,19 +428,20 @@ TEST(ProceduralMotion, WalkTurnsAsRequested) {
   EXPECT_GT(clip.root_translation(n - 1, 0) - clip.root_translation(0, 0), 0.5f);
 }
 
-TEST(ProceduralMotion, GenerationSpeed) {
+// Generation throughput is measured by bench/data_bench.cc, not here: tests assert no
+// timings (they flake on loaded machines). This checks what a batch of clips of every
+// action, seed and body must hold: each generates, has its frames and is within limits.
+TEST(ProceduralMotion, GeneratesABatchOfMixedClips) {
   const Fixture& fx = Shared();
-  const int clips = 20;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < clips; ++i) {
-    Generate(SampleProceduralSpec(static_cast<Action>(i % kNumActions),
-                                  ShapeWith(fx.body, "mass", 0.1f * i), 100 + i));
+  for (int i = 0; i < 20; ++i) {
+    const Action action = static_cast<Action>(i % kNumActions);
+    SCOPED_TRACE(absl::StrCat(ActionName(action), " clip ", i));
+    const MotionClip clip = Generate(
+        SampleProceduralSpec(action, ShapeWith(fx.body, "mass", 0.1f * i), 100 + i));
+    ASSERT_TRUE(ValidateMotionClip(clip, 24).ok());
+    EXPECT_EQ(clip.num_frames(), 80);
+    EXPECT_TRUE(MeasureSmoothness(clip).finite);
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("generated %d 4-second clips in %.3f s: %.1f clips/s\n", clips, seconds,
-              clips / seconds);
-  EXPECT_LT(seconds / clips, 1.0);  // a loose bound; the target is >= 20 clips/s
 }
 
 }  // namespace
