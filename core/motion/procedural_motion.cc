@@ -232,6 +232,7 @@ absl::StatusOr<MotionClip> GenerateProceduralClip(const BodyModel& body,
   CaptionFacts facts;
   facts.action = spec.action;
   facts.variation = variation;
+  if (track.repetitions > 0) facts.variation.repetitions = track.repetitions;
   facts.duration_seconds = clip.seconds();
   facts.sex = subject.has_sex_component ? subject.sex : 0.0f;
   facts.has_sex = subject.has_sex_component;

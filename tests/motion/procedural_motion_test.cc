@@ -214,14 +214,15 @@ SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
 // re-derived from the hip-ankle distance near full extension; a swing knee curve from
 // the stance IK flexion at lift-off to the one at touch-down was tried and did not help,
 // because the stance IK knee itself changes at ~0.5 rad/frame right after heel strike),
-// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad; kick seed
-// 3 step 0.63 / accel 0.40 at the kicking hip (three kicks in 3.6 s); jumping_jacks seed
-// 1 accel 0.34 at the knee on landing. The bounds are right; the generators must change.
-// (crawl, smooth at step 0.29 / accel 0.25, failed only the root limit on the raw
-// axis-angle; the root is now checked on its tilt in the heading frame and crawl holds.)
+// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad;
+// jumping_jacks seed 1 accel 0.34 at the knee on landing. The bounds are right; the
+// generators must change. (crawl, smooth at step 0.29 / accel 0.25, failed only the
+// root limit on the raw axis-angle; the root is now checked on its tilt in the heading
+// frame and crawl holds. kick seed 3, 0.63 / 0.40 with three kicks in 3.6 s, holds at
+// 0.42 / 0.20 since each kick takes at least 1.5 s.)
 bool KnownNotSmooth(Action action) {
   switch (action) {
-    case Action::kWalk: case Action::kRun: case Action::kKick:
+    case Action::kWalk: case Action::kRun:
     case Action::kJumpingJacks:
       return true;
     default:
@@ -426,6 +427,32 @@ TEST(ProceduralMotion, WalkTurnsAsRequested) {
   const MotionClip clip = Generate(spec);
   const int n = clip.num_frames();
   EXPECT_GT(clip.root_translation(n - 1, 0) - clip.root_translation(0, 0), 0.5f);
+}
+
+TEST(ProceduralMotion, KickCaptionsCountTheKicksThatFit) {
+  // Each kick takes at least 1.5 s, so a 4 s clip asked for three kicks does two, and
+  // its captions must say two, never three.
+  ProceduralClipSpec spec = SampleProceduralSpec(Action::kKick, {}, 3);
+  spec.variation->repetitions = 3;
+  const MotionClip clip = Generate(spec);
+  bool says_two = false;
+  for (const std::string& c : clip.captions) {
+    EXPECT_EQ(c.find("three"), std::string::npos) << c;
+    if (c.find("twice") != std::string::npos || c.find("two kicks") != std::string::npos) {
+      says_two = true;
+    }
+  }
+  // Not every caption names a count; sample seeds until one does.
+  for (uint32_t seed = 4; !says_two && seed < 40; ++seed) {
+    spec.seed = seed;
+    for (const std::string& c : Generate(spec).captions) {
+      EXPECT_EQ(c.find("three"), std::string::npos) << c;
+      if (c.find("twice") != std::string::npos || c.find("two kicks") != std::string::npos) {
+        says_two = true;
+      }
+    }
+  }
+  EXPECT_TRUE(says_two);
 }
 
 // Generation throughput is measured by bench/data_bench.cc, not here: tests assert no

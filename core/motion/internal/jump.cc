@@ -68,6 +68,7 @@ PoseTrack GenerateJump(const GeneratorInput& in) {
   }
 
   PoseTrack track;
+  track.repetitions = jumps;  // may be fewer than asked: captions count these
   track.frames.resize(in.frames);
   track.grounded.assign(in.frames, 1);
   for (int f = 0; f < in.frames; ++f) {

@@ -69,6 +69,7 @@ PoseTrack GenerateJumpingJacks(const GeneratorInput& in) {
   }
 
   PoseTrack track;
+  track.repetitions = reps;  // may be fewer than asked: captions count these
   track.frames.resize(in.frames);
   track.grounded.assign(in.frames, 1);
   for (int f = 0; f < in.frames; ++f) {

@@ -17,9 +17,15 @@ PoseTrack GenerateKick(const GeneratorInput& in) {
   const MotionVariation& v = in.variation;
   const int leg = v.side == Side::kLeft ? 0 : 1;
   const float side = leg == 0 ? 1.0f : -1.0f;
-  const int reps = std::max(1, v.repetitions);
   const float pace = std::clamp(v.speed * s.mass_factor, 0.6f, 1.4f);
-  const float per = std::min((in.duration() - 0.4f) / reps, 2.0f / pace);
+  // Each kick takes at least 1.5 s: the snap from chamber to full height lasts 18% of
+  // it, and three kicks squeezed into 3.6 s (1.2 s each) swung the kicking hip by 0.63
+  // rad per frame. Only as many kicks as fit are done (at least one), and the captions
+  // count those (track.repetitions).
+  constexpr float kMinKickSeconds = 1.5f;
+  const int reps = std::max(
+      1, std::min(v.repetitions, static_cast<int>((in.duration() - 0.4f) / kMinKickSeconds)));
+  const float per = std::min((in.duration() - 0.4f) / reps, std::max(kMinKickSeconds, 2.0f / pace));
   const float lead = std::max(0.2f, 0.5f * (in.duration() - reps * per));
   const float height = std::clamp(1.2f * v.amplitude * s.mass_factor, 0.6f, 1.7f);  // hip flexion
   // Keyed kicking-leg angles (hip flexion as "forward", knee as "elbow") and a blend
@@ -44,6 +50,7 @@ PoseTrack GenerateKick(const GeneratorInput& in) {
   const Eigen::Vector3f lateral = RotY(yaw) * Eigen::Vector3f::UnitX();
 
   PoseTrack track;
+  track.repetitions = reps;
   track.frames.resize(in.frames);
   track.grounded.assign(in.frames, 1);
   for (int f = 0; f < in.frames; ++f) {

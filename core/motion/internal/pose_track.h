@@ -17,6 +17,10 @@ struct PoseTrack {
   // 1 where the lowest vertex should touch the ground (a foot, knee or hand in contact),
   // 0 in flight; grounding interpolates the vertical correction across flights.
   std::vector<uint8_t> grounded;
+  // Repetitions actually performed, where the generator fits fewer than the variation
+  // asks for into the clip (0: as asked, or not a repeated action). Captions describe
+  // this count, not the requested one.
+  int repetitions = 0;
 };
 
 // What every action generator receives. `frames` >= 1, fps > 0.

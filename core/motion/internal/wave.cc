@@ -28,6 +28,7 @@ PoseTrack GenerateWave(const GeneratorInput& in) {
   const StanceFeet feet = MakeStanceFeet(s, Eigen::Vector3f::Zero(), yaw, 0.04f);
 
   PoseTrack track;
+  track.repetitions = reps;  // may be fewer than asked: captions count these
   track.frames.resize(in.frames);
   track.grounded.assign(in.frames, 1);
   for (int f = 0; f < in.frames; ++f) {
