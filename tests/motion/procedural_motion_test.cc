@@ -214,16 +214,15 @@ SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
 // re-derived from the hip-ankle distance near full extension; a swing knee curve from
 // the stance IK flexion at lift-off to the one at touch-down was tried and did not help,
 // because the stance IK knee itself changes at ~0.5 rad/frame right after heel strike),
-// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad;
-// jumping_jacks seed 1 accel 0.34 at the knee on landing. The bounds are right; the
-// generators must change. (crawl, smooth at step 0.29 / accel 0.25, failed only the
+// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad. The bounds
+// are right; the generators must change. (jumping_jacks, seed 1 accel 0.34 at the knee
+// on landing, holds at 0.25 with the knees more bent on the ground. crawl, smooth at step 0.29 / accel 0.25, failed only the
 // root limit on the raw axis-angle; the root is now checked on its tilt in the heading
 // frame and crawl holds. kick seed 3, 0.63 / 0.40 with three kicks in 3.6 s, holds at
 // 0.42 / 0.20 since each kick takes at least 1.5 s.)
 bool KnownNotSmooth(Action action) {
   switch (action) {
     case Action::kWalk: case Action::kRun:
-    case Action::kJumpingJacks:
       return true;
     default:
       return false;

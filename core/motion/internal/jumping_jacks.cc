@@ -26,14 +26,17 @@ PoseTrack GenerateJumpingJacks(const GeneratorInput& in) {
   const float yaw = v.initial_heading;
 
   const FramePose standing = StandingPose(s);
-  // Knees a little bent on the ground (~0.5 rad) rather than nearly straight: the hips
-  // land at ~1 m/s, and near full extension the knee angle is so sensitive to the hip
-  // height (d ~ cos(bend / 2)) that landing there snapped the knees.
-  const float y_together = standing.pelvis.y() - 0.03f * scale;
+  // Knees bent on the ground rather than nearly straight: the hips land at ~1 m/s, and
+  // near full extension the knee angle is so sensitive to the hip height
+  // (d ~ cos(bend / 2), d(bend)/dd ~ 1 / sin(bend / 2)) that landing there snapped the
+  // knees. 3 cm below standing still landed at a knee of ~0.3 rad (seed 1 accel 0.34 at
+  // touch-down); 8 cm lands at ~0.6 rad, where the same hip speed bends it half as fast
+  // per cm (worst accel 0.25), and the legs apart reach at most 95% of their length.
+  const float y_together = standing.pelvis.y() - 0.08f * scale;
   const StanceFeet apart_feet = MakeStanceFeet(s, Eigen::Vector3f::Zero(), yaw, spread);
   const float y_apart = std::min(
       y_together, ReachableHeight(s, kLHip, Eigen::Vector3f::Zero(), RotY(yaw),
-                                  apart_feet.ankle[0], 0.97f));
+                                  apart_feet.ankle[0], 0.95f));
   // Ground phases alternate together (even) / apart (odd); flights are parabolas between
   // their heights, so the Hermite knots carry the ballistic velocities.
   const int phases = 2 * reps + 1;
