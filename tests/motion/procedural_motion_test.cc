@@ -214,8 +214,16 @@ SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
 // re-derived from the hip-ankle distance near full extension; a swing knee curve from
 // the stance IK flexion at lift-off to the one at touch-down was tried and did not help,
 // because the stance IK knee itself changes at ~0.5 rad/frame right after heel strike),
-// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad. The bounds
-// are right; the generators must change. (jumping_jacks, seed 1 accel 0.34 at the knee
+// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad. Measured
+// since: the worst knee frames are partly at the clip ends (walk seed 2 frames 0-4: the
+// swing knee 0.28 -> 1.10 in the first frame; run seed 3 frames 0-3 and 77), partly at
+// heel strike (walk seed 1 frame 25: the landing knee 0.88 -> 0.12 -> 0.41; the pelvis
+// is allowed above the landing leg's reach by 0.5 * LiftProfile(sw) until touch-down, so
+// the IK straightens that knee; relaxing it earlier lowers this step to 0.62).
+// Tried and not kept (each helps some seeds, none passes; run's ankle violations grow):
+// relaxing only the first 60% of the swing (walk 0.62-0.84 / 0.50-0.57), capping the
+// reach at 93% instead of 97% (walk 0.57-0.72 / 0.47-0.57, run 0.63-0.77 / 0.56-0.72).
+// The bounds are right; the generators must change. (jumping_jacks, seed 1 accel 0.34 at the knee
 // on landing, holds at 0.25 with the knees more bent on the ground. crawl, smooth at step 0.29 / accel 0.25, failed only the
 // root limit on the raw axis-angle; the root is now checked on its tilt in the heading
 // frame and crawl holds. kick seed 3, 0.63 / 0.40 with three kicks in 3.6 s, holds at
