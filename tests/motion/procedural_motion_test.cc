@@ -3,7 +3,6 @@
 // feet planted and on the ground (physical metrics); body shape conditions the motion.
 #include "core/motion/procedural_motion.h"
 
-#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -155,13 +154,33 @@ struct SmoothnessReport {
   bool finite = true;
 };
 
+// The root's rotation (axis-angle) with its heading removed: its tilt expressed in the
+// heading frame. The root carries the heading (a yaw about +Y, free) and the trunk tilt,
+// and the raw axis-angle mixes the two: a 1.3 rad crawl pitch at heading pi shows as a Z
+// component of ~1.3, far outside the root's +-0.6 roll range, although the tilt is a
+// pitch. Swing-twist decomposition of the inverse, q^-1 = swing * twist(Y), gives
+// q = twist^-1 * swing^-1, i.e. heading twist^-1 applied after tilt swing^-1; the tilt's
+// axis is horizontal, so its Y component is 0 and X (pitch) and Z (roll) are checked.
+Eigen::Vector3f RootTiltInHeadingFrame(const MotionClip& clip, int f) {
+  const Eigen::Quaternionf q = Quat(clip, f, 0);
+  const Eigen::Quaternionf inv = q.conjugate();
+  Eigen::Quaternionf twist(inv.w(), 0, inv.y(), 0);
+  // Undefined only for a half turn about a horizontal axis (upside down), then no yaw.
+  if (twist.norm() < 1e-6f) twist = Eigen::Quaternionf::Identity();
+  twist.normalize();
+  const Eigen::AngleAxisf tilt(twist * q);
+  return tilt.angle() * tilt.axis();
+}
+
 SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
   SmoothnessReport r;
   const std::array<JointLimit, 24>& limits = ProceduralJointLimits();
   for (int f = 0; f < clip.num_frames(); ++f) {
+    const Eigen::Vector3f root_tilt = RootTiltInHeadingFrame(clip, f);
     for (int j = 0; j < 24; ++j) {
       for (int c = 0; c < 3; ++c) {
-        const float x = clip.joint_rotations(f, 3 * j + c);
+        // The root's limits bound its tilt, not its heading (see RootTiltInHeadingFrame).
+        const float x = j == 0 ? root_tilt(c) : clip.joint_rotations(f, 3 * j + c);
         if (!std::isfinite(x)) r.finite = false;
         if (x < limits[j].min(c) - 1e-4f || x > limits[j].max(c) + 1e-4f) {
           if (r.limit_violations++ == 0) {
@@ -195,16 +214,23 @@ SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
 // re-derived from the hip-ankle distance near full extension; a swing knee curve from
 // the stance IK flexion at lift-off to the one at touch-down was tried and did not help,
 // because the stance IK knee itself changes at ~0.5 rad/frame right after heel strike),
-// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad; kick seed
-// 3 step 0.63 / accel 0.40 at the kicking hip (three kicks in 3.6 s); jumping_jacks seed
-// 1 accel 0.34 at the knee on landing. crawl is smooth (step 0.29, accel 0.25) and
-// skipped only for the root limit: its root holds the heading, and at headings near pi
-// the 1.2-1.45 rad trunk pitch shows as an axis-angle Z component of 1.2-1.4 against the
-// root's +-0.6. The bounds are right; the generators must change.
+// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad. Measured
+// since: the worst knee frames are partly at the clip ends (walk seed 2 frames 0-4: the
+// swing knee 0.28 -> 1.10 in the first frame; run seed 3 frames 0-3 and 77), partly at
+// heel strike (walk seed 1 frame 25: the landing knee 0.88 -> 0.12 -> 0.41; the pelvis
+// is allowed above the landing leg's reach by 0.5 * LiftProfile(sw) until touch-down, so
+// the IK straightens that knee; relaxing it earlier lowers this step to 0.62).
+// Tried and not kept (each helps some seeds, none passes; run's ankle violations grow):
+// relaxing only the first 60% of the swing (walk 0.62-0.84 / 0.50-0.57), capping the
+// reach at 93% instead of 97% (walk 0.57-0.72 / 0.47-0.57, run 0.63-0.77 / 0.56-0.72).
+// The bounds are right; the generators must change. (jumping_jacks, seed 1 accel 0.34 at the knee
+// on landing, holds at 0.25 with the knees more bent on the ground. crawl, smooth at step 0.29 / accel 0.25, failed only the
+// root limit on the raw axis-angle; the root is now checked on its tilt in the heading
+// frame and crawl holds. kick seed 3, 0.63 / 0.40 with three kicks in 3.6 s, holds at
+// 0.42 / 0.20 since each kick takes at least 1.5 s.)
 bool KnownNotSmooth(Action action) {
   switch (action) {
-    case Action::kWalk: case Action::kRun: case Action::kKick: case Action::kCrawl:
-    case Action::kJumpingJacks:
+    case Action::kWalk: case Action::kRun:
       return true;
     default:
       return false;
@@ -410,19 +436,46 @@ TEST(ProceduralMotion, WalkTurnsAsRequested) {
   EXPECT_GT(clip.root_translation(n - 1, 0) - clip.root_translation(0, 0), 0.5f);
 }
 
-TEST(ProceduralMotion, GenerationSpeed) {
-  const Fixture& fx = Shared();
-  const int clips = 20;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < clips; ++i) {
-    Generate(SampleProceduralSpec(static_cast<Action>(i % kNumActions),
-                                  ShapeWith(fx.body, "mass", 0.1f * i), 100 + i));
+TEST(ProceduralMotion, KickCaptionsCountTheKicksThatFit) {
+  // Each kick takes at least 1.5 s, so a 4 s clip asked for three kicks does two, and
+  // its captions must say two, never three.
+  ProceduralClipSpec spec = SampleProceduralSpec(Action::kKick, {}, 3);
+  spec.variation->repetitions = 3;
+  const MotionClip clip = Generate(spec);
+  bool says_two = false;
+  for (const std::string& c : clip.captions) {
+    EXPECT_EQ(c.find("three"), std::string::npos) << c;
+    if (c.find("twice") != std::string::npos || c.find("two kicks") != std::string::npos) {
+      says_two = true;
+    }
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("generated %d 4-second clips in %.3f s: %.1f clips/s\n", clips, seconds,
-              clips / seconds);
-  EXPECT_LT(seconds / clips, 1.0);  // a loose bound; the target is >= 20 clips/s
+  // Not every caption names a count; sample seeds until one does.
+  for (uint32_t seed = 4; !says_two && seed < 40; ++seed) {
+    spec.seed = seed;
+    for (const std::string& c : Generate(spec).captions) {
+      EXPECT_EQ(c.find("three"), std::string::npos) << c;
+      if (c.find("twice") != std::string::npos || c.find("two kicks") != std::string::npos) {
+        says_two = true;
+      }
+    }
+  }
+  EXPECT_TRUE(says_two);
+}
+
+// Generation throughput is measured by bench/data_bench.cc, not here: tests assert no
+// timings (they flake on loaded machines). This checks what a batch of clips of every
+// action, seed and body must hold: each generates, has its frames and is within limits.
+TEST(ProceduralMotion, GeneratesABatchOfMixedClips) {
+  const Fixture& fx = Shared();
+  for (int i = 0; i < 20; ++i) {
+    const Action action = static_cast<Action>(i % kNumActions);
+    SCOPED_TRACE(absl::StrCat(ActionName(action), " clip ", i));
+    const MotionClip clip = Generate(
+        SampleProceduralSpec(action, ShapeWith(fx.body, "mass", 0.1f * i), 100 + i));
+    ASSERT_TRUE(ValidateMotionClip(clip, 24).ok());
+    EXPECT_EQ(clip.num_frames(), 80);
+    EXPECT_TRUE(MeasureSmoothness(clip).finite);
+  }
 }
 
 }  // namespace
