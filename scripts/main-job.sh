@@ -5,7 +5,9 @@
 #   2. sample a random body in a random pose (OBJ, opens in any mesh viewer);
 #   3. compute the body's spectral basis and print its reconstruction-error table;
 #   4. build a small procedural motion dataset (spectral coefficients, captions, splits);
-#   5. export one of its motions as an OBJ sequence.
+#   5. export one of its motions as an OBJ sequence;
+#   6. with the bundled default model (models/smd-default.smdmodel), generate "a person
+#      walks forward" for the random body of step 2, as an OBJ sequence and an .npz.
 #
 #   scripts/main-job.sh            (outputs land in ./out)
 set -euo pipefail
@@ -24,6 +26,11 @@ mkdir -p out
   --out out/data-demo
 "$smd" data info out/data-demo
 "$smd" data export-clip out/data-demo --index 0 --out out/clip-demo
+"$smd" body sample --random --seed 7 --pose tpose --out out/body-random-tpose.obj
+"$smd" generate --model models/smd-default.smdmodel --mesh out/body-random.obj \
+  --text "a person walks forward" --frames 80 --seed 1 --out out/walk/
+"$smd" generate --model models/smd-default.smdmodel --mesh out/body-random-tpose.obj \
+  --action jumping_jacks --frames 80 --seed 2 --out out/jumping-jacks.npz
 
 cat <<'DONE'
 
@@ -32,4 +39,6 @@ main job done. Outputs in out/:
   body-basis-error.ply     per-vertex spectral reconstruction error at k = 1024 (colours)
   data-demo/               a small procedural motion dataset (smd data info out/data-demo)
   clip-demo/frame_*.obj    one motion of that dataset as an OBJ sequence
+  walk/frame_*.obj         the bundled model's "a person walks forward" on the random body
+  jumping-jacks.npz        jumping jacks on the same body (vertices, joints, root, faces)
 DONE

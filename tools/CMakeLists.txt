@@ -6,5 +6,6 @@ add_executable(smd
   smd/dataset_body.cc
   smd/train_command.cc
   smd/generate_command.cc
+  smd/eval_command.cc
 )
 target_link_libraries(smd PRIVATE smd_core CLI11::CLI11)

@@ -1,6 +1,7 @@
 #include "core/body/body_model.h"
 
 #include <cmath>
+#include <random>
 #include <set>
 #include <string>
 
@@ -183,6 +184,17 @@ absl::Status ValidateBodyModel(const BodyModel& model) {
   if (absl::Status s = CheckMirror(model.vertex_mirror, n, "vertex_mirror"); !s.ok()) return s;
   if (absl::Status s = CheckMirror(model.joint_mirror, j, "joint_mirror"); !s.ok()) return s;
   return absl::OkStatus();
+}
+
+Eigen::VectorXf RandomShape(const BodyModel& model, uint32_t seed) {
+  std::mt19937 rng(seed);
+  Eigen::VectorXf beta(model.num_shape_components());
+  for (int i = 0; i < beta.size(); ++i) {
+    const ShapeComponent& c = model.shape_components[i];
+    const float u = static_cast<float>(rng() >> 8) * (1.0f / 16777216.0f);
+    beta(i) = c.min_value + u * (c.max_value - c.min_value);
+  }
+  return beta;
 }
 
 }  // namespace smd

@@ -67,6 +67,11 @@ struct BodyModel {
 // INVALID_ARGUMENT naming the field and the problem.
 absl::Status ValidateBodyModel(const BodyModel& model);
 
+// Shape coefficients drawn uniformly within each component's [min_value, max_value],
+// portably (24 bits of std::mt19937 per value, not std::uniform_real_distribution, whose
+// output differs between standard libraries): the same seed gives the same body everywhere.
+Eigen::VectorXf RandomShape(const BodyModel& model, uint32_t seed);
+
 }  // namespace smd
 
 #endif  // SMD_CORE_BODY_BODY_MODEL_H_

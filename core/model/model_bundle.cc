@@ -6,6 +6,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "core/geometry/topology.h"
+#include "core/motion/foot_contact.h"
 #include "core/model/archive_file.h"
 #include "core/util/json_fields.h"
 #include "core/util/status_macros.h"
@@ -67,6 +68,9 @@ BundleBody BundleBody::FromBodyModel(const BodyModel& body) {
                           .contiguous();
   b.parents = body.parents;
   b.joint_names = body.joint_names;
+  const FootVertexSets feet = FootVertices(body);
+  b.left_foot = feet.left;
+  b.right_foot = feet.right;
   return b;
 }
 
@@ -143,6 +147,8 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   meta["topology_hash"] = Hex(b.body.topology_hash);
   meta["parents"] = b.body.parents;
   meta["joint_names"] = b.body.joint_names;
+  meta["left_foot"] = b.body.left_foot;
+  meta["right_foot"] = b.body.right_foot;
   meta["training"] = b.training.empty() ? nlohmann::json::object() : nlohmann::json::parse(b.training);
   WriteString(archive, "meta", meta.dump(2));
   SaveModule(archive, "stae", b.stae);
@@ -153,6 +159,12 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   archive.write("template_vertices", b.body.template_vertices.to(torch::kCPU));
   archive.write("faces", b.body.faces.to(torch::kCPU));
   archive.write("joint_regressor", b.body.joint_regressor.to(torch::kCPU));
+  if (b.external_text != nullptr) {
+    const std::string& bytes = b.external_text->bytes();
+    archive.write("external_text_encoder",
+                  torch::from_blob(const_cast<char*>(bytes.data()),
+                                   {static_cast<int64_t>(bytes.size())}, torch::kUInt8).clone());
+  }
   {
     torch::serialize::OutputArchive shape;
     nlohmann::json shape_meta;
@@ -192,6 +204,8 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
   SMD_ASSIGN_OR_RETURN(b.body.topology_hash, ParseHex(meta, "topology_hash", path));
   b.body.parents = meta.value("parents", std::vector<int>{});
   b.body.joint_names = meta.value("joint_names", std::vector<std::string>{});
+  b.body.left_foot = meta.value("left_foot", std::vector<int>{});
+  b.body.right_foot = meta.value("right_foot", std::vector<int>{});
   if (meta.contains("training")) b.training = meta["training"].dump(2);
 
   b.stae = Stae(b.config);
@@ -216,12 +230,29 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                                  b.body.joint_regressor.size(0) ==
                                      static_cast<int64_t>(b.body.parents.size()),
                              path, "the joint regressor does not match the skeleton and mesh"));
+  for (const std::vector<int>* foot : {&b.body.left_foot, &b.body.right_foot}) {
+    for (int v : *foot) {
+      SMD_RETURN_IF_ERROR(Expect(v >= 0 && v < N, path, "a foot vertex index is out of range"));
+    }
+  }
   const uint64_t faces_hash = TopologyHash(b.body.TemplateMesh().faces, static_cast<int>(N));
   SMD_RETURN_IF_ERROR(Expect(faces_hash == b.body.topology_hash, path,
                              absl::StrCat("its faces hash to ", Hex(faces_hash),
                                           " but the bundle claims topology ",
                                           Hex(b.body.topology_hash))));
 
+  if (b.config.external_text_dim > 0) {
+    SMD_ASSIGN_OR_RETURN(torch::Tensor bytes, ReadTensor(archive, "external_text_encoder"));
+    bytes = bytes.to(torch::kCPU).contiguous();
+    SMD_ASSIGN_OR_RETURN(
+        TorchScriptTextEncoder encoder,
+        TorchScriptTextEncoder::FromBytes(
+            std::string(static_cast<const char*>(bytes.data_ptr()), bytes.numel()),
+            path + " (external text encoder)", device));
+    SMD_RETURN_IF_ERROR(Expect(encoder.dim() == b.config.external_text_dim, path,
+                               "the external text encoder's width does not match the config"));
+    b.external_text = std::make_shared<TorchScriptTextEncoder>(std::move(encoder));
+  }
   torch::serialize::InputArchive shape_archive;
   SMD_RETURN_IF_ERROR(Expect(archive.try_read("shape", shape_archive), path,
                              "the shape model is missing"));

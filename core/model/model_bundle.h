@@ -33,6 +33,7 @@
 #include "core/model/shape_autoencoder.h"
 #include "core/model/stae.h"
 #include "core/model/text_vocabulary.h"
+#include "core/model/torchscript_text_encoder.h"
 #include "core/spectral/spectral_basis.h"
 #include "core/model/normalizer.h"
 
@@ -53,6 +54,7 @@ struct BundleBody {
   torch::Tensor joint_regressor;    // [J, N] float32 (dense)
   std::vector<int> parents;         // [J]
   std::vector<std::string> joint_names;
+  std::vector<int> left_foot, right_foot;  // sole vertices (core/motion/foot_contact.h)
   int num_vertices() const { return static_cast<int>(template_vertices.size(0)); }
 
   static BundleBody FromBodyModel(const BodyModel& body);
@@ -76,6 +78,9 @@ struct ModelBundle {
   double fps = 20;
   std::vector<std::string> action_names;
   TextVocabulary vocabulary;
+  // Set when config.external_text_dim > 0: texts go through this module instead of the
+  // trained text encoder (its bytes are stored in the bundle).
+  std::shared_ptr<TorchScriptTextEncoder> external_text;
   Stae stae{nullptr};
   DynamicEncoder dynamic{nullptr};
   Normalizer normalizer;

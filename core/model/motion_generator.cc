@@ -34,6 +34,10 @@ absl::StatusOr<torch::Tensor> MotionGenerator::TextEmbedding(const std::string& 
     return absl::InvalidArgumentError("text: is empty (no words)");
   }
   torch::NoGradGuard no_grad;
+  if (bundle_->external_text != nullptr) {
+    SMD_ASSIGN_OR_RETURN(torch::Tensor features, bundle_->external_text->Encode({text}));
+    return bundle_->dynamic->ProjectExternal(features)[0];
+  }
   std::vector<int64_t> ids = bundle_->vocabulary.Encode(text, bundle_->config.text_max_tokens);
   torch::Tensor tokens =
       torch::tensor(ids, torch::kInt64).unsqueeze(0).to(bundle_->basis.device());

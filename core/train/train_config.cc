@@ -15,6 +15,7 @@ void BindWeights(JsonFields& f, LossWeights* w) {
 void BindTrain(JsonFields& f, TrainConfig* c) {
   f.String("preset", &c->preset).String("dataset", &c->dataset);
   f.String("shape_model", &c->shape_model).String("out", &c->out);
+  f.String("external_text_encoder", &c->external_text_encoder);
   f.Object("model", [c](JsonFields& n) { BindStaeConfig(n, &c->model); });
   f.Int("diffusion_steps", &c->diffusion_steps).Int("batch", &c->batch).Int64("steps", &c->steps);
   f.String("optimizer", &c->optimizer).Float("lr", &c->lr).Float("weight_decay", &c->weight_decay);
@@ -51,7 +52,22 @@ absl::StatusOr<std::string> PresetName(const nlohmann::json& j, absl::string_vie
 
 absl::StatusOr<TrainConfig> TrainPreset(absl::string_view name) {
   TrainConfig c;
-  if (name == "cpu") return c;  // the struct defaults are the cpu preset
+  if (name == "cpu") {
+    // Half the authors' codec channels: the per-frame convolutions over 258 rows cost more
+    // than the transformer on a CPU, and halving them doubled the step rate (~0.5 -> ~1
+    // step/s on 2 cores) for a model that still fits the data.
+    c.model.codec = {16, 32, 64, 32, 3};
+    // Table 1's weights were set for the authors' data: 3 s windows whose root translation
+    // spans about a metre. Here a 6 s run spans up to 20 m, so lambda_p = 50 on the raw
+    // translation error made L_pos ~100x the other terms, and with gradient clipping the
+    // coefficients stopped learning (measured: L_diff flat at ~1.1 over 500 steps). The
+    // root rows are already in L_diff in normalised units, so L_pos and L_res are kept as
+    // small regularisers, and L_mesh (m^2 per vertex, ~1e-2 at the start) is scaled up.
+    c.weights.position = 1;
+    c.weights.residual = 100;
+    c.weights.mesh = 100;
+    return c;
+  }
   if (name == "paper") {
     c.preset = "paper";
     c.model.k = 1024;

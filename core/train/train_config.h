@@ -7,8 +7,9 @@
 //   paper  Table 1: k = 1024, latent 256, 8 heads, 8 layers, feed-forward 1024, dropout 0.2,
 //          Adam lr 1e-4, batch 32, T = 1000, loss weights 1, 1, 1, 50, 1e4
 //   cpu    sized to train to a useful model on 2 CPU cores in about an hour: k = 256,
-//          latent 256, 4 heads, 4 layers, feed-forward 512, dropout 0.1, AdamW lr 2e-4,
-//          batch 16, lengths 40-120 frames
+//          latent 256, 4 heads, 4 layers, feed-forward 512, dropout 0.1, codec channels
+//          16/32 (half the authors'), AdamW lr 2e-4, batch 16, lengths 40-120 frames,
+//          3000 steps
 #ifndef SMD_CORE_TRAIN_TRAIN_CONFIG_H_
 #define SMD_CORE_TRAIN_TRAIN_CONFIG_H_
 
@@ -27,6 +28,9 @@ struct TrainConfig {
   std::string dataset;      // dataset directory (smd data build)
   std::string shape_model;  // .smdshape (smd train-shape)
   std::string out;          // run directory: checkpoint, metrics.jsonl, model.smdmodel
+  // Optional TorchScript text encoder (core/model/torchscript_text_encoder.h) used, frozen,
+  // instead of the trained one; its width sets model.external_text_dim.
+  std::string external_text_encoder;
   StaeConfig model;
   int diffusion_steps = 1000;
   int batch = 16;

@@ -47,6 +47,7 @@ struct RunData {
   torch::Tensor coefficient_weights;
   int num_vertices = 0;
   TextVocabulary vocabulary;
+  std::shared_ptr<TorchScriptTextEncoder> external_text;  // optional
   // Per subject: shape embeddings of its T-pose and posed meshes, [P + 1, S] on device.
   std::vector<torch::Tensor> train_shapes, val_shapes;
   NoiseSchedule schedule = *NoiseSchedule::Cosine(1);
@@ -112,7 +113,14 @@ LossTerms StepLosses(RunData& run, Stae& stae, DynamicEncoder& dynamic,
     return torch::tensor(std::vector<int64_t>(v.begin(), v.end())).to(torch::kBool).to(run.device);
   };
   torch::Tensor text_rows = torch::tensor(use_text).to(torch::kBool).to(run.device);
-  torch::Tensor z_text = dynamic->EncodeTokens(token_tensor.to(run.device));
+  torch::Tensor z_text;
+  if (run.external_text != nullptr) {
+    absl::StatusOr<torch::Tensor> features = run.external_text->Encode(mb.caption);
+    TORCH_CHECK(features.ok(), std::string(features.status().message()));
+    z_text = dynamic->ProjectExternal(*features);
+  } else {
+    z_text = dynamic->EncodeTokens(token_tensor.to(run.device));
+  }
   torch::Tensor z_action = dynamic->EncodeActions(torch::tensor(action).to(run.device));
 
   StaeInput in;
@@ -243,7 +251,15 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
         absl::StrCat("model.k = ", input_config.model.k, " exceeds the basis k = ", basis.k()));
   }
   SMD_ASSIGN_OR_RETURN(ShapeModel shape, LoadShapeModel(input_config.shape_model, device));
-  SMD_ASSIGN_OR_RETURN(TrainConfig c, Resolve(input_config, dataset, shape));
+  std::shared_ptr<TorchScriptTextEncoder> external_text;
+  TrainConfig resolved_input = input_config;
+  if (!input_config.external_text_encoder.empty()) {
+    SMD_ASSIGN_OR_RETURN(TorchScriptTextEncoder enc,
+                         TorchScriptTextEncoder::Load(input_config.external_text_encoder, device));
+    resolved_input.model.external_text_dim = enc.dim();
+    external_text = std::make_shared<TorchScriptTextEncoder>(std::move(enc));
+  }
+  SMD_ASSIGN_OR_RETURN(TrainConfig c, Resolve(resolved_input, dataset, shape));
   const std::string config_json = TrainConfigToJson(c);
   std::filesystem::create_directories(c.out);
   SMD_RETURN_IF_ERROR(WriteFileAtomically(c.out + "/config.json", config_json + "\n"));
@@ -268,6 +284,7 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
     return val.status();
   }
   run.vocabulary = TextVocabulary::Build(run.train.AllCaptions());
+  run.external_text = external_text;
   run.train_shapes = EmbedSubjects(shape, run.train, device);
   run.val_shapes = EmbedSubjects(shape, run.val, device);
   const bool validate = !run.val.samples().empty();
@@ -379,6 +396,7 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
   bundle.action_names = m.action_names;
   if (bundle.action_names.empty()) bundle.action_names = {"none"};
   bundle.vocabulary = run.vocabulary;
+  bundle.external_text = external_text;
   bundle.stae = nets.ema_stae;
   bundle.dynamic = nets.ema_dynamic;
   bundle.normalizer = run.normalizer;

@@ -16,6 +16,7 @@
 #include "core/train/trainer.h"
 #include "core/util/file_util.h"
 #include "tests/data/sine_motion.h"
+#include "tests/model/scripted_text_module.h"
 #include "tests/testing/procedural_bodies.h"
 
 namespace smd {
@@ -259,6 +260,28 @@ TEST(Trainer, ResumeIsExact) {
   other.lr = 1e-5f;
   EXPECT_EQ(TrainDenoiser(other, *fx.body, fx.basis, torch::kCPU, false).status().code(),
             absl::StatusCode::kFailedPrecondition);
+}
+
+// A model trained with an external TorchScript text encoder carries it in its bundle and
+// embeds texts through it.
+TEST(Trainer, ExternalTextEncoderTravelsInTheBundle) {
+  const Fixture& fx = Shared();
+  TrainConfig c = TinyTrainConfig(TempDir("external_text"));
+  c.steps = 5;
+  c.external_text_encoder = c.out + ".text.pt";
+  testing::SaveScriptedTextModule(c.external_text_encoder);
+  absl::StatusOr<TrainReport> r = TrainDenoiser(c, *fx.body, fx.basis, torch::kCPU, false);
+  ASSERT_TRUE(r.ok()) << r.status();
+  std::filesystem::remove(c.external_text_encoder);  // the bundle must not need the file
+  absl::StatusOr<ModelBundle> bundle = LoadModelBundle(r->bundle, torch::kCPU);
+  ASSERT_TRUE(bundle.ok()) << bundle.status();
+  ASSERT_NE(bundle->external_text, nullptr);
+  EXPECT_EQ(bundle->config.external_text_dim, 4);
+  MotionGenerator gen(&*bundle);
+  torch::Tensor a = *gen.TextEmbedding("a person walks forward");
+  torch::Tensor b = *gen.TextEmbedding("jump jump");
+  EXPECT_EQ(a.size(0), bundle->config.latent);
+  EXPECT_FALSE(torch::allclose(a, b));
 }
 
 TEST(ShapeTrainer, WritesAModelThatLoads) {

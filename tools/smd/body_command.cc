@@ -186,16 +186,8 @@ absl::Status RunSample(const BodyArgs& args) {
   std::string source;
   SMD_ASSIGN_OR_RETURN(const BodyModel body, LoadBodyArg(args, &source));
   const int s = body.num_shape_components();
-  Eigen::VectorXf beta = Eigen::VectorXf::Zero(s);
-  if (args.random_shape) {
-    // Portable draws: 24 mt19937 bits per value, not std::uniform_real_distribution.
-    std::mt19937 rng(args.seed);
-    for (int i = 0; i < s; ++i) {
-      const ShapeComponent& c = body.shape_components[i];
-      const float u = static_cast<float>(rng() >> 8) * (1.0f / 16777216.0f);
-      beta(i) = c.min_value + u * (c.max_value - c.min_value);
-    }
-  }
+  Eigen::VectorXf beta =
+      args.random_shape ? RandomShape(body, args.seed) : Eigen::VectorXf::Zero(s);
   if (!args.shape.empty()) SMD_RETURN_IF_ERROR(ApplyShapeArg(body, args.shape, &beta));
   SMD_ASSIGN_OR_RETURN(const BodyPose pose, PoseArg(args, body));
   SMD_ASSIGN_OR_RETURN(const BodyModelTensors tensors,

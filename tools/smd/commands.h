@@ -18,6 +18,7 @@ void AddDataCommand(CLI::App& app, int* exit_code);
 void AddBodyCommand(CLI::App& app, int* exit_code);
 void AddTrainCommands(CLI::App& app, int* exit_code);  // train-shape, train
 void AddGenerateCommand(CLI::App& app, int* exit_code);
+void AddEvalCommand(CLI::App& app, int* exit_code);
 
 }  // namespace smd::tools
 

@@ -1,0 +1,184 @@
+// `smd eval shape`: how good a model is, in the paper's terms (§4): shape consistency of the
+// generated meshes (core/eval/shape_consistency.h) and their physical plausibility
+// (core/eval/physical_metrics.h), over motions generated for bodies the model never saw.
+//
+//   smd eval shape --model models/smd-default.smdmodel --sequences 40
+//
+// Targets: `--bodies` procedural bodies with shapes drawn from seeds the training data did
+// not use, each in `--poses` poses (the first a T-pose, the others random), so the shape
+// encoder sees targets in arbitrary poses as in the paper. Conditions cycle through the
+// model's actions. Everything is seeded: the same flags give the same numbers.
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "core/body/body_forward.h"
+#include "core/body/poses.h"
+#include "core/body/procedural_body.h"
+#include "core/eval/physical_metrics.h"
+#include "core/eval/shape_consistency.h"
+#include "core/model/model_bundle.h"
+#include "core/model/motion_generator.h"
+#include "core/util/device.h"
+#include "core/util/file_util.h"
+#include "core/util/status_macros.h"
+#include "spdlog/spdlog.h"
+#include "tools/smd/commands.h"
+
+namespace smd::tools {
+namespace {
+
+struct EvalArgs {
+  std::string model = "models/smd-default.smdmodel";
+  int sequences = 40;
+  int bodies = 20;
+  int poses = 5;
+  int frames = 60;
+  std::string sampler = "ddim";
+  int steps = 50;
+  float guidance_dynamic = 0.85f, guidance_shape = 0.7f;
+  uint32_t seed = 1;
+  std::string json;
+  std::string device = "cpu";
+};
+
+struct PhysicalSums {
+  double penetration = 0, floating = 0, skating = 0, max_penetration = 0;
+  int count = 0;
+  void Add(const PhysicalMetrics& m) {
+    penetration += m.penetration_mm;
+    floating += m.floating_mm;
+    skating += m.skating_mm;
+    max_penetration = std::max(max_penetration, m.max_penetration_mm);
+    ++count;
+  }
+  nlohmann::json Json() const {
+    const double n = std::max(1, count);
+    return {{"sequences", count}, {"penetration_mm", penetration / n}, {"floating_mm", floating / n},
+            {"skating_mm", skating / n}, {"max_penetration_mm", max_penetration}};
+  }
+};
+
+absl::Status RunEval(const EvalArgs& args) {
+  SMD_ASSIGN_OR_RETURN(c10::Device device, ParseDevice(args.device));
+  SMD_ASSIGN_OR_RETURN(ModelBundle bundle, LoadModelBundle(args.model, device));
+  SMD_ASSIGN_OR_RETURN(BodyModel body, BuildProceduralBody());
+  if (body.id != bundle.body.body_model_id) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "smd eval draws targets from the procedural body; this model is for \"",
+        bundle.body.body_model_id, "\""));
+  }
+  SMD_RETURN_IF_ERROR(CheckBundleTopology(bundle, body.TemplateMesh()));
+  SMD_ASSIGN_OR_RETURN(BodyModelTensors tensors, BodyModelTensors::Create(body, c10::Device(c10::kCPU)));
+
+  GenerateOptions options;
+  options.frames = args.frames;
+  SMD_ASSIGN_OR_RETURN(options.sampler.kind, ParseSamplerKind(args.sampler));
+  options.sampler.steps = args.steps;
+  options.guidance = {args.guidance_dynamic, args.guidance_shape};
+  MotionGenerator generator(&bundle);
+  ShapeConsistencyMeter meter(&bundle.shape, bundle.basis);
+  PhysicalSums all;
+  std::map<std::string, PhysicalSums> per_action;
+  const int k = bundle.config.k;
+  const auto start = std::chrono::steady_clock::now();
+  for (int s = 0; s < args.sequences; ++s) {
+    const int b = s % args.bodies, p = (s / args.bodies) % args.poses;
+    // Seeds far from the dataset's (1, 2, ...) so the bodies are new to the model.
+    const Eigen::VectorXf shape = RandomShape(body, 100000u + 1000u * args.seed + b);
+    const BodyPose pose = p == 0 ? TPose(body.num_joints()) : RandomPose(7000u + 100u * args.seed + p);
+    SMD_ASSIGN_OR_RETURN(Vertices target, PoseVertices(tensors, shape, pose));
+    const std::string& action = bundle.action_names[s % bundle.action_names.size()];
+    SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, generator.ShapeEmbedding(target));
+    SMD_ASSIGN_OR_RETURN(torch::Tensor z_d, generator.ActionEmbedding(action));
+    options.seed = static_cast<uint64_t>(args.seed) * 1000003u + s;
+    SMD_ASSIGN_OR_RETURN(torch::Tensor x0, generator.Generate(z_d, z_s, options));
+    MeshMotion motion = ToMeshMotion(bundle, x0);
+    SMD_ASSIGN_OR_RETURN(PhysicalMetrics m,
+                         ComputePhysicalMetrics(motion.vertices, motion.num_vertices(),
+                                                {bundle.body.left_foot, bundle.body.right_foot}));
+    all.Add(m);
+    per_action[action].Add(m);
+    torch::Tensor v = torch::from_blob(target.data(), {target.rows(), 3}, torch::kFloat32).clone();
+    torch::Tensor pelvis = bundle.body.joint_regressor[0].to(torch::kCPU).matmul(v);
+    meter.Add(x0.slice(0, 0, x0.size(0)).slice(1, 0, k), v - pelvis);
+    if ((s + 1) % 10 == 0 || s + 1 == args.sequences) {
+      spdlog::info("evaluated {}/{} sequences", s + 1, args.sequences);
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const ShapeConsistency sc = meter.Result();
+
+  std::printf("model: %s\n", args.model.c_str());
+  std::printf("sequences: %d (%d new bodies x %d poses, actions cycled), %s-%d, guidance %.2f/%.2f, "
+              "%d frames, %.1f s per sequence\n",
+              args.sequences, args.bodies, args.poses, args.sampler.c_str(), args.steps,
+              args.guidance_dynamic, args.guidance_shape, args.frames, seconds / args.sequences);
+  std::printf("\nshape consistency (mm, mean +- std over vertices and frames):\n");
+  std::printf("  within a sequence   %7.2f +- %.2f\n", sc.within_mm.mean, sc.within_mm.std);
+  std::printf("  against the target  %7.2f +- %.2f\n", sc.target_mm.mean, sc.target_mm.std);
+  std::printf("  basis compression   %7.2f +- %.2f   (k = %d)\n", sc.compression_mm.mean,
+              sc.compression_mm.std, k);
+  std::printf("\nphysical metrics (mm, mean over sequences; contact within 5 mm):\n");
+  std::printf("  %-20s %9s %11s %9s %9s\n", "action", "penetr.", "max penetr.", "floating", "skating");
+  auto row = [](const std::string& name, const PhysicalSums& p) {
+    const double n = std::max(1, p.count);
+    std::printf("  %-20s %9.1f %11.1f %9.1f %9.2f\n", name.c_str(), p.penetration / n,
+                p.max_penetration, p.floating / n, p.skating / n);
+  };
+  for (const auto& [name, sums] : per_action) row(name, sums);
+  row("all", all);
+
+  if (!args.json.empty()) {
+    nlohmann::json j;
+    j["model"] = args.model;
+    j["sequences"] = args.sequences;
+    j["sampler"] = absl::StrCat(args.sampler, "-", args.steps);
+    j["frames"] = args.frames;
+    j["seconds_per_sequence"] = seconds / args.sequences;
+    j["shape_consistency_mm"] = {
+        {"within", {sc.within_mm.mean, sc.within_mm.std}},
+        {"target", {sc.target_mm.mean, sc.target_mm.std}},
+        {"compression", {sc.compression_mm.mean, sc.compression_mm.std}}};
+    j["physical_mm"] = all.Json();
+    for (const auto& [name, sums] : per_action) j["physical_mm_per_action"][name] = sums.Json();
+    SMD_RETURN_IF_ERROR(WriteFileAtomically(args.json, j.dump(2) + "\n"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+void AddEvalCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<EvalArgs>();
+  CLI::App* eval = app.add_subcommand("eval", "evaluate a model");
+  eval->require_subcommand(1);
+  CLI::App* cmd = eval->add_subcommand(
+      "shape", "shape consistency (§4.2) and physical metrics of motions for new bodies");
+  cmd->add_option("--model", args->model, "model bundle")->capture_default_str();
+  cmd->add_option("--sequences", args->sequences, "motions to generate")->capture_default_str();
+  cmd->add_option("--bodies", args->bodies, "distinct new bodies")->capture_default_str();
+  cmd->add_option("--poses", args->poses, "target poses per body (first: T-pose)")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "frames per motion")->capture_default_str();
+  cmd->add_option("--sampler", args->sampler, "ddpm|ddim")->check(CLI::IsMember({"ddpm", "ddim"}))->capture_default_str();
+  cmd->add_option("--steps", args->steps, "denoising steps")->capture_default_str();
+  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d")->capture_default_str();
+  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
+  cmd->add_option("--json", args->json, "also write the results as JSON");
+  cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
+  cmd->callback([args, exit_code] {
+    absl::Status status = RunEval(*args);
+    if (!status.ok()) {
+      spdlog::error("{}", std::string(status.message()));
+      *exit_code = 1;
+    }
+  });
+}
+
+}  // namespace smd::tools
