@@ -91,7 +91,8 @@ absl::Status RunEval(const EvalArgs& args) {
     const int b = s % args.bodies, p = (s / args.bodies) % args.poses;
     // Seeds far from the dataset's (1, 2, ...) so the bodies are new to the model.
     const Eigen::VectorXf shape = RandomShape(body, 100000u + 1000u * args.seed + b);
-    const BodyPose pose = p == 0 ? TPose(body.num_joints()) : RandomPose(7000u + 100u * args.seed + p);
+    BodyPose pose = p == 0 ? TPose(body.num_joints()) : RandomPose(7000u + 100u * args.seed + p);
+    pose.rotations.row(0).setZero();  // upright, facing +Z: targets' facing is taken as is
     SMD_ASSIGN_OR_RETURN(Vertices target, PoseVertices(tensors, shape, pose));
     const std::string& action = bundle.action_names[s % bundle.action_names.size()];
     SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, generator.ShapeEmbedding(target));
