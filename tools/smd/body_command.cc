@@ -43,22 +43,25 @@ std::string DefaultBodyPath(const std::string& cache_dir) {
   return cache_dir + "/body/procedural.smdbody";
 }
 
-// Loads `path` if it holds a valid procedural body (of this build's version); otherwise,
-// or with `force`, builds the body and writes it there.
+// The procedural body, and its copy at `path` for other tools. Building takes about a
+// second, so the body is always built: a copy written by an older version of the generator
+// carries the same id but other vertices or faces, and using it would silently mismatch
+// models and bases made since. The copy is rewritten when it differs (or with `force`).
 absl::StatusOr<BodyModel> GetProceduralBody(const std::string& path, bool force,
                                             bool* from_cache) {
   *from_cache = false;
+  SMD_ASSIGN_OR_RETURN(BodyModel body, BuildProceduralBody());
   if (!force && std::filesystem::exists(path)) {
     absl::StatusOr<BodyModel> cached = LoadBodyModel(path);
-    if (cached.ok() && cached->id == kProceduralBodyId) {
+    if (cached.ok() && BodyModelHash(*cached) == BodyModelHash(body)) {
       *from_cache = true;
-      return cached;
+      return body;
     }
-    spdlog::warn("{}: {}; rebuilding", path,
-                 cached.ok() ? absl::StrFormat("id '%s' is not '%s'", cached->id, kProceduralBodyId)
+    spdlog::warn("{}: {}; rewriting", path,
+                 cached.ok() ? absl::StrFormat("written by another version of the generator (hash %016x)",
+                                               BodyModelHash(*cached))
                              : cached.status().ToString());
   }
-  SMD_ASSIGN_OR_RETURN(BodyModel body, BuildProceduralBody());
   SMD_RETURN_IF_ERROR(SaveBodyModel(body, path));
   return body;
 }
