@@ -17,7 +17,9 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "core/util/torch_status.h"
 
 namespace smd {
 
@@ -40,6 +42,29 @@ absl::StatusOr<std::string> ReadString(torch::serialize::InputArchive& archive,
 // A tensor entry; NOT_FOUND naming `key` if absent.
 absl::StatusOr<at::Tensor> ReadTensor(torch::serialize::InputArchive& archive,
                                       const std::string& key);
+
+
+// A module's weights as a nested archive under `key`. M is a TORCH_MODULE holder.
+template <typename M>
+void WriteModule(torch::serialize::OutputArchive& archive, const std::string& key, M& module) {
+  torch::serialize::OutputArchive sub;
+  module->save(sub);
+  archive.write(key, sub);
+}
+
+// DATA_LOSS naming `source` and `key` if the entry is missing; the load's own error
+// (usually weights that do not fit the module's config) otherwise.
+template <typename M>
+absl::Status ReadModule(torch::serialize::InputArchive& archive, const std::string& key,
+                        M& module, const std::string& source) {
+  torch::serialize::InputArchive sub;
+  if (!archive.try_read(key, sub)) {
+    return absl::DataLossError(absl::StrCat(source, ": the \"", key, "\" weights are missing"));
+  }
+  return TorchCall(absl::StrCat(source, ": loading the \"", key,
+                                "\" weights (do they match the stored config?)"),
+                   [&] { module->load(sub); });
+}
 
 }  // namespace smd
 

@@ -25,23 +25,16 @@ absl::StatusOr<uint64_t> ParseHex(const nlohmann::json& j, const std::string& ke
   return std::stoull(j[key].get<std::string>(), nullptr, 16);
 }
 
-template <typename M>
-void SaveModule(torch::serialize::OutputArchive& archive, const std::string& key, M& module) {
-  torch::serialize::OutputArchive sub;
-  module->save(sub);
-  archive.write(key, sub);
-}
-
-template <typename M>
-absl::Status LoadModule(torch::serialize::InputArchive& archive, const std::string& key,
-                        M& module, const std::string& source) {
-  torch::serialize::InputArchive sub;
-  if (!archive.try_read(key, sub)) {
-    return absl::DataLossError(absl::StrCat(source, ": the \"", key, "\" weights are missing"));
-  }
-  return TorchCall(absl::StrCat(source, ": loading the \"", key,
-                                "\" weights (do they match the stored config?)"),
-                   [&] { module->load(sub); });
+// The entries of a shape model, in its own file or nested in a bundle.
+void WriteShapeModel(torch::serialize::OutputArchive& archive, ShapeModel& model) {
+  nlohmann::json meta;
+  meta["config"] = nlohmann::json::parse(ShapeAutoencoderConfigToJson(model.config));
+  meta["body_model_id"] = model.body_model_id;
+  meta["topology_hash"] = Hex(model.topology_hash);
+  WriteString(archive, "meta", meta.dump(2));
+  archive.write("mean", model.mean.to(torch::kCPU));
+  archive.write("std", model.std.to(torch::kCPU));
+  WriteModule(archive, "net", model.net);
 }
 
 absl::Status Expect(bool ok, const std::string& source, const std::string& what) {
@@ -90,14 +83,7 @@ torch::Tensor ShapeModel::Embed(const torch::Tensor& coefficients) {
 
 absl::Status SaveShapeModel(ShapeModel& model, const std::string& path) {
   torch::serialize::OutputArchive archive;
-  nlohmann::json meta;
-  meta["config"] = nlohmann::json::parse(ShapeAutoencoderConfigToJson(model.config));
-  meta["body_model_id"] = model.body_model_id;
-  meta["topology_hash"] = Hex(model.topology_hash);
-  WriteString(archive, "meta", meta.dump(2));
-  archive.write("mean", model.mean.to(torch::kCPU));
-  archive.write("std", model.std.to(torch::kCPU));
-  SaveModule(archive, "net", model.net);
+  WriteShapeModel(archive, model);
   return WriteArchiveFile(path, kShapeModelMagic, kShapeModelVersion, archive);
 }
 
@@ -118,7 +104,7 @@ absl::StatusOr<ShapeModel> ReadShapeModel(torch::serialize::InputArchive& archiv
                                  m.std.sizes().equals({m.config.k, 3}),
                              source, "shape normalisation is not [k, 3]"));
   m.net = ShapeAutoencoder(m.config);
-  SMD_RETURN_IF_ERROR(LoadModule(archive, "net", m.net, source));
+  SMD_RETURN_IF_ERROR(ReadModule(archive, "net", m.net, source));
   m.net->to(device);
   m.net->eval();
   m.mean = m.mean.to(device);
@@ -151,8 +137,8 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   meta["right_foot"] = b.body.right_foot;
   meta["training"] = b.training.empty() ? nlohmann::json::object() : nlohmann::json::parse(b.training);
   WriteString(archive, "meta", meta.dump(2));
-  SaveModule(archive, "stae", b.stae);
-  SaveModule(archive, "dynamic", b.dynamic);
+  WriteModule(archive, "stae", b.stae);
+  WriteModule(archive, "dynamic", b.dynamic);
   archive.write("normalizer_mean", b.normalizer.mean().to(torch::kCPU));
   archive.write("normalizer_std", b.normalizer.std().to(torch::kCPU));
   archive.write("basis", b.basis.to(torch::kCPU));
@@ -165,18 +151,9 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
                   torch::from_blob(const_cast<char*>(bytes.data()),
                                    {static_cast<int64_t>(bytes.size())}, torch::kUInt8).clone());
   }
-  {
-    torch::serialize::OutputArchive shape;
-    nlohmann::json shape_meta;
-    shape_meta["config"] = nlohmann::json::parse(ShapeAutoencoderConfigToJson(b.shape.config));
-    shape_meta["body_model_id"] = b.shape.body_model_id;
-    shape_meta["topology_hash"] = Hex(b.shape.topology_hash);
-    WriteString(shape, "meta", shape_meta.dump(2));
-    shape.write("mean", b.shape.mean.to(torch::kCPU));
-    shape.write("std", b.shape.std.to(torch::kCPU));
-    SaveModule(shape, "net", b.shape.net);
-    archive.write("shape", shape);
-  }
+  torch::serialize::OutputArchive shape;
+  WriteShapeModel(shape, b.shape);
+  archive.write("shape", shape);
   return WriteArchiveFile(path, kModelBundleMagic, kModelBundleVersion, archive);
 }
 
@@ -210,8 +187,8 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
 
   b.stae = Stae(b.config);
   b.dynamic = DynamicEncoder(b.config, b.vocabulary.size());
-  SMD_RETURN_IF_ERROR(LoadModule(archive, "stae", b.stae, path));
-  SMD_RETURN_IF_ERROR(LoadModule(archive, "dynamic", b.dynamic, path));
+  SMD_RETURN_IF_ERROR(ReadModule(archive, "stae", b.stae, path));
+  SMD_RETURN_IF_ERROR(ReadModule(archive, "dynamic", b.dynamic, path));
   SMD_ASSIGN_OR_RETURN(torch::Tensor mean, ReadTensor(archive, "normalizer_mean"));
   SMD_ASSIGN_OR_RETURN(torch::Tensor std, ReadTensor(archive, "normalizer_std"));
   SMD_ASSIGN_OR_RETURN(b.normalizer, Normalizer::FromTensors(mean, std));

@@ -162,20 +162,6 @@ double LearningRate(const TrainConfig& c, int64_t step) {
   return c.lr * (0.1 + 0.9 * 0.5 * (1 + std::cos(M_PI * std::min(1.0, progress))));
 }
 
-template <typename M>
-void WriteModule(torch::serialize::OutputArchive& archive, const std::string& key, M& m) {
-  torch::serialize::OutputArchive sub;
-  m->save(sub);
-  archive.write(key, sub);
-}
-
-template <typename M>
-void ReadModule(torch::serialize::InputArchive& archive, const std::string& key, M& m) {
-  torch::serialize::InputArchive sub;
-  archive.read(key, sub);
-  m->load(sub);
-}
-
 absl::Status SaveCheckpoint(const std::string& path, Networks& nets, torch::optim::Optimizer& opt,
                             int64_t step, const std::string& config_json) {
   torch::serialize::OutputArchive archive;
@@ -202,15 +188,15 @@ absl::StatusOr<int64_t> LoadCheckpoint(const std::string& path, Networks& nets,
         path, ": the checkpoint was made with another config; resume with the same config or "
               "use a new out directory"));
   }
+  SMD_RETURN_IF_ERROR(ReadModule(*archive, "stae", nets.stae, path));
+  SMD_RETURN_IF_ERROR(ReadModule(*archive, "dynamic", nets.dynamic, path));
+  SMD_RETURN_IF_ERROR(ReadModule(*archive, "ema_stae", nets.ema_stae, path));
+  SMD_RETURN_IF_ERROR(ReadModule(*archive, "ema_dynamic", nets.ema_dynamic, path));
   int64_t step = 0;
   SMD_RETURN_IF_ERROR(TorchCall(absl::StrCat("loading ", path), [&] {
     torch::Tensor s;
     archive->read("step", s);
     step = s.item<int64_t>();
-    ReadModule(*archive, "stae", nets.stae);
-    ReadModule(*archive, "dynamic", nets.dynamic);
-    ReadModule(*archive, "ema_stae", nets.ema_stae);
-    ReadModule(*archive, "ema_dynamic", nets.ema_dynamic);
     torch::serialize::InputArchive optimizer;
     archive->read("optimizer", optimizer);
     opt.load(optimizer);

@@ -7,11 +7,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include "absl/status/status.h"
+
 namespace smd::tools {
 
 // Where cached artefacts (spectral bases) live: $SMD_CACHE_DIR, else
 // $XDG_CACHE_HOME/smd, else ~/.cache/smd.
 std::string DefaultCacheDirectory();
+
+// Logs a failed command's status and sets the process exit code to 1; nothing if OK.
+void ReportStatus(const absl::Status& status, int* exit_code);
 
 void AddBasisCommand(CLI::App& app, int* exit_code);
 void AddDataCommand(CLI::App& app, int* exit_code);

@@ -173,13 +173,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
   cmd->add_option("--json", args->json, "also write the results as JSON");
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
-  cmd->callback([args, exit_code] {
-    absl::Status status = RunEval(*args);
-    if (!status.ok()) {
-      spdlog::error("{}", std::string(status.message()));
-      *exit_code = 1;
-    }
-  });
+  cmd->callback([args, exit_code] { ReportStatus(RunEval(*args), exit_code); });
 }
 
 }  // namespace smd::tools

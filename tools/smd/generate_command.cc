@@ -114,13 +114,7 @@ void AddGenerateCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--k-prime", args->k_prime, "decode with only the first k' coefficients (level of detail)");
   cmd->add_option("--out", args->out, "DIR/ for an OBJ sequence, or FILE.npz")->required();
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
-  cmd->callback([args, exit_code] {
-    absl::Status status = RunGenerate(*args);
-    if (!status.ok()) {
-      spdlog::error("{}", std::string(status.message()));
-      *exit_code = 1;
-    }
-  });
+  cmd->callback([args, exit_code] { ReportStatus(RunGenerate(*args), exit_code); });
 }
 
 }  // namespace smd::tools

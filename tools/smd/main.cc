@@ -22,6 +22,12 @@ std::string DefaultCacheDirectory() {
   return ".smd-cache";
 }
 
+void ReportStatus(const absl::Status& status, int* exit_code) {
+  if (status.ok()) return;
+  spdlog::error("{}", std::string(status.message()));
+  *exit_code = 1;
+}
+
 }  // namespace smd::tools
 
 int main(int argc, char** argv) {

@@ -112,12 +112,7 @@ void AddCommonFlags(CLI::App* cmd, TrainArgs* args) {
 void AddTrainCommands(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<TrainArgs>();
   args->cache_dir = DefaultCacheDirectory();
-  auto report = [exit_code](const absl::Status& status) {
-    if (!status.ok()) {
-      spdlog::error("{}", std::string(status.message()));
-      *exit_code = 1;
-    }
-  };
+  auto report = [exit_code](const absl::Status& status) { ReportStatus(status, exit_code); };
   CLI::App* shape = app.add_subcommand("train-shape", "train the shape autoencoder (paper §3.4)");
   AddCommonFlags(shape, args.get());
   shape->callback([args, report] {
