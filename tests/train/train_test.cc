@@ -1,6 +1,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
@@ -22,8 +24,10 @@
 namespace smd {
 namespace {
 
+// Per process: CTest runs these tests as parallel processes, each building its own fixture.
 std::string TempDir(const std::string& name) {
-  const std::string dir = (std::filesystem::path(::testing::TempDir()) / ("smd_train_" + name)).string();
+  const std::string dir = (std::filesystem::path(::testing::TempDir()) /
+                           ("smd_train_" + std::to_string(::getpid()) + "_" + name)).string();
   std::filesystem::remove_all(dir);
   return dir;
 }
