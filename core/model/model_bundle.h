@@ -42,7 +42,8 @@ namespace smd {
 inline constexpr char kShapeModelMagic[] = "SMDSHAPE";
 inline constexpr char kModelBundleMagic[] = "SMDMODEL";
 inline constexpr uint32_t kShapeModelVersion = 1;
-inline constexpr uint32_t kModelBundleVersion = 1;
+// Version 2: the translation row is normalised in velocity form (core/model/root_trajectory.h).
+inline constexpr uint32_t kModelBundleVersion = 2;
 
 // The body a model was trained on, as far as generation needs it.
 struct BundleBody {

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/body/body_forward.h"
+#include "core/model/root_trajectory.h"
 #include "core/util/status_macros.h"
 
 namespace smd {
@@ -104,7 +105,7 @@ absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dyn
             return GuidedPrediction(x_t, t, z_d, z_s, mask, options.guidance);
           },
           noise));
-  return bundle_->normalizer.Denormalize(x[0]);
+  return FromRootVelocity(bundle_->normalizer.Denormalize(x[0]));
 }
 
 torch::Tensor WorldVertices(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {

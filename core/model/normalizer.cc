@@ -43,4 +43,13 @@ Normalizer Normalizer::To(const torch::Device& device) const {
   return n;
 }
 
+Normalizer Normalizer::WithRow(int row, const torch::Tensor& mean, const torch::Tensor& std) const {
+  Normalizer n;
+  n.mean_ = mean_.clone();
+  n.std_ = std_.clone();
+  n.mean_[row].copy_(mean);
+  n.std_[row].copy_(std);
+  return n;
+}
+
 }  // namespace smd

@@ -4,6 +4,9 @@
 // Unlike the authors' code, the root rotation and translation rows are normalised too:
 // the procedural runs travel up to ~20 m in a window, and left unnormalised those rows
 // would sit far outside the N(0, I) the diffusion assumes (METHOD-NOTES "Motion layout").
+// The translation row is normalised in the denoiser's velocity form
+// (core/model/root_trajectory.h), with statistics the trainer computes from the training
+// split (WithRow); the dataset's own statistics are of positions.
 // A model can use fewer coefficients than the dataset holds (k <= dataset k): the first
 // k coefficient rows and the two root rows are kept.
 #ifndef SMD_CORE_MODEL_NORMALIZER_H_
@@ -31,6 +34,8 @@ class Normalizer {
   torch::Tensor Normalize(const torch::Tensor& x) const;
   torch::Tensor Denormalize(const torch::Tensor& x_n) const;
   Normalizer To(const torch::Device& device) const;
+  // A copy with row `row`'s statistics replaced: mean, std [3], std > 0.
+  Normalizer WithRow(int row, const torch::Tensor& mean, const torch::Tensor& std) const;
 
  private:
   torch::Tensor mean_, std_;

@@ -29,12 +29,15 @@ LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target
   const int k = normalizer.k();
   LossTerms l;
   torch::Tensor err_n = pred_n - target_n;
-  l.diffusion = MaskedFrameMean(err_n.square().mean({2, 3}), mask);
+  torch::Tensor row_weights = torch::ones({k + 2}, err_n.options());
+  row_weights.slice(0, k).fill_(weights.root_rows);
+  l.diffusion = MaskedFrameMean(
+      (err_n.square().mean(3) * row_weights).sum(2) / row_weights.sum(), mask);
   l.coefficient = MaskedFrameMean(
       (err_n.slice(2, 0, k).square() * coefficient_weights).mean({2, 3}), mask);
 
-  torch::Tensor pred = normalizer.Denormalize(pred_n);
-  torch::Tensor target = normalizer.Denormalize(target_n);
+  torch::Tensor pred = FromRootVelocity(normalizer.Denormalize(pred_n));
+  torch::Tensor target = FromRootVelocity(normalizer.Denormalize(target_n));
   l.mesh = CanonicalMeshLoss(pred.slice(2, 0, k), target.slice(2, 0, k), mask, num_vertices);
   torch::Tensor root_err = pred.slice(2, k) - target.slice(2, k);  // [B, F, 2, 3]
   l.position = MaskedFrameMean(root_err.square().mean({2, 3}), mask);

@@ -4,7 +4,12 @@
 // than the paper's sums, following the convention of the motion-diffusion code the
 // paper's Table 1 weights were tuned with; padded frames never contribute.
 //
-//   L_diff  (Eq. 8)   mean (x0_n - x0hat_n)^2 over all rows, normalised units
+// The rows are in the denoiser's representation (core/model/root_trajectory.h: the root
+// translation row holds heading-frame velocities); L_pos and L_res integrate it back and
+// compare world positions, as the paper defines them.
+//
+//   L_diff  (Eq. 8)   mean (x0_n - x0hat_n)^2 over all rows, normalised units, each root
+//                     row weighted `root_rows` times a coefficient row (1 in the paper)
 //   L_coef  (Eq. 16)  mean w * (C_n - Chat_n)^2 over the coefficient rows, with w the
 //                     training-set variance of each (coefficient, axis) divided by its
 //                     mean: low frequencies, which carry most of the shape, weigh more
@@ -21,18 +26,22 @@
 #include <torch/torch.h>
 
 #include "core/model/normalizer.h"
+#include "core/model/root_trajectory.h"
 
 namespace smd {
 
 struct LossWeights {  // Table 1
   float diffusion = 1, coefficient = 1, mesh = 1, position = 50, residual = 1e4;
+  // Weight of each of the two root rows in L_diff relative to one coefficient row. Not in
+  // the paper: with k = 256 coefficient rows the trajectory would be under 1 % of L_diff.
+  float root_rows = 1;
 };
 
 struct LossTerms {
   torch::Tensor diffusion, coefficient, mesh, position, residual, total;  // scalars
 };
 
-// pred_n, target_n: [B, F, k + 2, 3] normalised; mask [B, F] bool; coefficient_weights
+// pred_n, target_n: [B, F, k + 2, 3] normalised model rows; mask [B, F] bool; coefficient_weights
 // [k, 3] (CoefficientWeights); num_vertices: N of the body the basis belongs to.
 LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target_n,
                         const torch::Tensor& mask, const Normalizer& normalizer,

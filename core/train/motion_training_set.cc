@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
+#include "core/model/root_trajectory.h"
 #include "core/util/status_macros.h"
 
 namespace smd {
@@ -87,6 +88,16 @@ std::vector<std::string> MotionTrainingSet::AllCaptions() const {
   std::vector<std::string> all;
   for (const TrainingSample& s : samples_) all.insert(all.end(), s.captions.begin(), s.captions.end());
   return all;
+}
+
+std::pair<torch::Tensor, torch::Tensor> MotionTrainingSet::RootVelocityStats() const {
+  std::vector<torch::Tensor> rows;
+  for (const TrainingSample& s : samples_) {
+    if (s.rows.size(0) > 1) rows.push_back(ToRootVelocity(s.rows).select(1, k_ + 1).slice(0, 1));
+  }
+  if (rows.empty()) return {torch::zeros({3}), torch::ones({3})};
+  torch::Tensor all = torch::cat(rows, 0);  // [frames, 3]
+  return {all.mean(0), all.std(0).clamp_min(1e-3)};
 }
 
 MotionBatch MotionTrainingSet::SampleBatch(std::mt19937_64& rng, int batch, int min_frames,

@@ -16,6 +16,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <torch/torch.h>
@@ -61,6 +62,10 @@ class MotionTrainingSet {
   const std::vector<TrainingSample>& samples() const { return samples_; }
   const std::vector<TrainingSubject>& subjects() const { return subjects_; }
   std::vector<std::string> AllCaptions() const;
+  // Mean and std [3] of the root translation row in the denoiser's velocity form
+  // (core/model/root_trajectory.h) over every frame but the first of every window (the
+  // first is zero by construction); std floored at 1 mm so a still dataset stays finite.
+  std::pair<torch::Tensor, torch::Tensor> RootVelocityStats() const;
 
   // Samples drawn uniformly with replacement; lengths uniform in [min_frames, max_frames]
   // (clamped to each window's length).

@@ -66,6 +66,8 @@ absl::StatusOr<TrainConfig> TrainPreset(absl::string_view name) {
     c.weights.position = 1;
     c.weights.residual = 100;
     c.weights.mesh = 100;
+    // The two root rows count as 32 of the 258 rows of L_diff (see LossWeights).
+    c.weights.root_rows = 16;
     return c;
   }
   if (name == "paper") {

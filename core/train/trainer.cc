@@ -15,6 +15,7 @@
 #include "core/data/dataset_format.h"
 #include "core/data/progress.h"
 #include "core/diffusion/noise_schedule.h"
+#include "core/model/root_trajectory.h"
 #include "core/model/archive_file.h"
 #include "core/model/model_bundle.h"
 #include "core/spectral/tensor_transform.h"
@@ -31,7 +32,7 @@ namespace smd {
 namespace {
 
 constexpr char kCheckpointMagic[] = "SMDCKPT1";
-constexpr uint32_t kCheckpointVersion = 1;
+constexpr uint32_t kCheckpointVersion = 2;  // 2: root velocity rows
 
 // The networks being trained and their EMA copies.
 struct Networks {
@@ -75,7 +76,7 @@ LossTerms StepLosses(RunData& run, Stae& stae, DynamicEncoder& dynamic,
   const int B = c.batch;
   at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(step_seed ^ 0x5DEECE66Dull);
 
-  torch::Tensor x0 = run.normalizer.Normalize(mb.x0.to(run.device));
+  torch::Tensor x0 = run.normalizer.Normalize(ToRootVelocity(mb.x0.to(run.device)));
   torch::Tensor mask = mb.mask.to(run.device);
   torch::Tensor t = torch::randint(1, c.diffusion_steps + 1, {B}, gen, torch::kInt64);
   torch::Tensor noise = torch::randn(x0.sizes(), gen, torch::kFloat32).to(run.device);
@@ -254,13 +255,14 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
   run.config = c;
   run.device = device;
   SMD_ASSIGN_OR_RETURN(NormalizationStats stats, dataset.ReadStats());
+  spdlog::info("loading {} (train and val splits)", c.dataset);
+  SMD_ASSIGN_OR_RETURN(run.train, MotionTrainingSet::Load(dataset, "train", c.model.k));
   SMD_ASSIGN_OR_RETURN(run.normalizer, Normalizer::FromStats(stats, c.model.k));
-  run.normalizer = run.normalizer.To(device);
+  auto [velocity_mean, velocity_std] = run.train.RootVelocityStats();
+  run.normalizer = run.normalizer.WithRow(c.model.k + 1, velocity_mean, velocity_std).To(device);
   run.coefficient_weights = CoefficientWeights(run.normalizer);
   run.num_vertices = body.num_vertices();
   SMD_ASSIGN_OR_RETURN(run.schedule, NoiseSchedule::Cosine(c.diffusion_steps));
-  spdlog::info("loading {} (train and val splits)", c.dataset);
-  SMD_ASSIGN_OR_RETURN(run.train, MotionTrainingSet::Load(dataset, "train", c.model.k));
   absl::StatusOr<MotionTrainingSet> val = MotionTrainingSet::Load(dataset, "val", c.model.k);
   if (val.ok()) {
     run.val = *std::move(val);

@@ -1,0 +1,38 @@
+// The denoiser's representation of the root translation: per-frame ground velocity in the
+// body's heading frame, and the absolute pelvis height.
+//
+// The dataset's x0 (core/data/canonical_motion.h) stores the root translation as a
+// position re-centred on the first frame. The first default model, trained on positions,
+// barely travelled (a walk covered 0.3 m in 4 s): positions over a window spread from 0
+// to ~20 m, so after normalisation a walk's trajectory is a small, heading-dependent
+// signal the model averaged away. Velocities in the heading frame are the same for every
+// walk at a given speed whichever way it faces, as in HumanML3D's root features.
+//
+//   model rows (translation row t) = ( R_y(-θ_t) (p_t - p_{t-1}) ).xz, with p_t.y kept
+//
+// θ_t is the heading (yaw) of frame t's root rotation row: the angle of the body's
+// forward (+Z) axis in the ground plane. p_{-1} is the origin, so with re-centred samples
+// frame 0's velocity is zero and integration (a prefix sum) restores the positions exactly.
+// Padded frames follow the valid ones, so they never change a valid frame's position.
+// Every function is differentiable (the losses use FromRootVelocity on predictions) and
+// runs on the tensors' device.
+#ifndef SMD_CORE_MODEL_ROOT_TRAJECTORY_H_
+#define SMD_CORE_MODEL_ROOT_TRAJECTORY_H_
+
+#include <torch/torch.h>
+
+namespace smd {
+
+// rows: [..., F, k + 2, 3] with the root rotation at row k and the root translation at row
+// k + 1 (positions). Returns the same rows with the translation row in the velocity form.
+torch::Tensor ToRootVelocity(const torch::Tensor& rows);
+
+// Inverse of ToRootVelocity: integrates the velocity row back to positions.
+torch::Tensor FromRootVelocity(const torch::Tensor& rows);
+
+// The heading θ [...] of axis-angle rotations [..., 3]: atan2 of the rotated +Z axis's x and z.
+torch::Tensor HeadingAngle(const torch::Tensor& axis_angle);
+
+}  // namespace smd
+
+#endif  // SMD_CORE_MODEL_ROOT_TRAJECTORY_H_
