@@ -56,6 +56,34 @@ float Percentile(std::vector<float> values, double percentile) {
   return static_cast<float>(values[below] * (1 - t) + values[above] * t);
 }
 
+namespace {
+
+// The lowest vertex of frames [begin, end) of `v` ([frames, n, 3] row-major) and that
+// vertex's speed, by central difference over the neighbouring frames within [0, frames)
+// (one-sided at the ends). Writes height[f - begin] and speed[f - begin].
+void TrackSpan(const float* v, int frames, int64_t n, int begin, int end, double fps,
+               float* height, float* speed) {
+  for (int i = begin; i < end; ++i) {
+    const float* frame = v + i * n * 3;
+    int64_t vertex = 0;
+    for (int64_t j = 1; j < n; ++j) {
+      if (frame[j * 3 + 1] < frame[vertex * 3 + 1]) vertex = j;
+    }
+    height[i - begin] = frame[vertex * 3 + 1];
+    speed[i - begin] = 0.0f;
+    const int prev = std::max(0, i - 1), next = std::min(frames - 1, i + 1);
+    if (prev == next) continue;
+    double squared = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double d = v[(next * n + vertex) * 3 + a] - v[(prev * n + vertex) * 3 + a];
+      squared += d * d;
+    }
+    speed[i - begin] = static_cast<float>(std::sqrt(squared) * fps / (next - prev));
+  }
+}
+
+}  // namespace
+
 absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const BodyModelTensors& body,
                                                     const MotionClip& clip,
                                                     int batch_frames) {
@@ -70,7 +98,6 @@ absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const BodyModelTensors& body
   torch::NoGradGuard no_grad;
   const int frames = clip.num_frames();
   const int joints = clip.num_joints();
-  const int64_t n = body.num_vertices();
   const int batch = std::max(1, batch_frames);
   const int shape_size = std::min<int>(static_cast<int>(clip.shape.size()),
                                        body.num_shape_components());
@@ -96,42 +123,41 @@ absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const BodyModelTensors& body
     }
     SMD_ASSIGN_OR_RETURN(BodyForwardOutput out, body.Forward(shape, pose, translation));
     const torch::Tensor vertices = out.vertices.contiguous();  // [posed, N, 3]
-    const auto [min_y, argmin] = vertices.select(2, 1).min(/*dim=*/1);
-    const torch::Tensor index = argmin.to(torch::kLong).contiguous();
-    const float* v = vertices.data_ptr<float>();
-    const int64_t* idx = index.data_ptr<int64_t>();
-    for (int f = start; f < start + count; ++f) {
-      const int i = f - lo;
-      const int64_t vertex = idx[i];
-      track.height[f] = v[(i * n + vertex) * 3 + 1];
-      const int prev = std::max(0, i - 1), next = std::min(posed - 1, i + 1);
-      if (prev == next) continue;
-      double squared = 0;
-      for (int a = 0; a < 3; ++a) {
-        const double d = v[(next * n + vertex) * 3 + a] - v[(prev * n + vertex) * 3 + a];
-        squared += d * d;
-      }
-      track.speed[f] = static_cast<float>(std::sqrt(squared) * clip.fps / (next - prev));
-    }
+    TrackSpan(vertices.data_ptr<float>(), posed, body.num_vertices(), start - lo,
+              start - lo + count, clip.fps, &track.height[start], &track.speed[start]);
   }
   return track;
 }
 
-absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTensors& body,
-                                                            const ContactGroundingOptions& options,
-                                                            MotionClip* clip) {
-  SMD_ASSIGN_OR_RETURN(const LowestVertexTrack track, TrackLowestVertex(body, *clip));
-  const int frames = clip->num_frames();
-  ContactGroundingReport report;
-  report.provisional_shift = Percentile(track.height, options.ground_percentile);
+absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const MeshMotion& motion) {
+  if (!(motion.fps > 0) || motion.num_frames() < 1 || motion.num_vertices() < 1) {
+    return absl::InvalidArgumentError(absl::StrCat("TrackLowestVertex: motion has ",
+                                                   motion.num_frames(), " frames of ",
+                                                   motion.num_vertices(), " vertices at fps ",
+                                                   motion.fps));
+  }
+  LowestVertexTrack track;
+  track.height.resize(motion.num_frames());
+  track.speed.resize(motion.num_frames());
+  TrackSpan(motion.vertices.data(), motion.num_frames(), motion.num_vertices(), 0,
+            motion.num_frames(), motion.fps, track.height.data(), track.speed.data());
+  return track;
+}
+
+std::vector<float> ContactGroundShift(const LowestVertexTrack& track, double fps,
+                                      const ContactGroundingOptions& options,
+                                      ContactGroundingReport* report) {
+  const int frames = static_cast<int>(track.height.size());
+  *report = ContactGroundingReport();
+  report->provisional_shift = Percentile(track.height, options.ground_percentile);
   std::vector<uint8_t> contact(frames, 0);
   for (int f = 0; f < frames; ++f) {
     contact[f] = track.speed[f] < options.max_contact_speed &&
-                 track.height[f] - report.provisional_shift < options.max_contact_height;
+                 track.height[f] - report->provisional_shift < options.max_contact_height;
   }
   // Drop contact runs that are too short to be a foot plant.
   const int min_run =
-      std::max(1, static_cast<int>(std::ceil(options.min_contact_seconds * clip->fps - 1e-9)));
+      std::max(1, static_cast<int>(std::ceil(options.min_contact_seconds * fps - 1e-9)));
   for (int f = 0; f < frames;) {
     if (!contact[f]) {
       ++f;
@@ -146,8 +172,8 @@ absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTenso
   for (int f = 0; f < frames; ++f) {
     if (contact[f]) anchors.push_back(f);
   }
-  report.contact_frames = static_cast<int>(anchors.size());
-  std::vector<float> shift(frames, report.provisional_shift);
+  report->contact_frames = static_cast<int>(anchors.size());
+  std::vector<float> shift(frames, report->provisional_shift);
   if (!anchors.empty()) {
     size_t next = 0;  // the first anchor >= f
     for (int f = 0; f < frames; ++f) {
@@ -165,7 +191,7 @@ absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTenso
       }
     }
   }
-  const double sigma = options.smoothing_seconds * clip->fps;  // frames
+  const double sigma = options.smoothing_seconds * fps;  // frames
   if (sigma > 0 && frames > 1) {
     const int radius = static_cast<int>(std::ceil(3 * sigma));
     std::vector<double> kernel(radius + 1);
@@ -186,11 +212,35 @@ absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTenso
   for (int f = 0; f < frames; ++f) {
     // Never below the ground: the shift may lift a frame, not sink it.
     shift[f] = std::min(shift[f], track.height[f]);
-    clip->root_translation(f, 1) -= shift[f];
     sum += shift[f];
-    if (f > 0) report.max_step = std::max(report.max_step, std::abs(shift[f] - shift[f - 1]));
+    if (f > 0) report->max_step = std::max(report->max_step, std::abs(shift[f] - shift[f - 1]));
   }
-  report.mean_shift = static_cast<float>(sum / frames);
+  report->mean_shift = frames > 0 ? static_cast<float>(sum / frames) : 0.0f;
+  return shift;
+}
+
+absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTensors& body,
+                                                            const ContactGroundingOptions& options,
+                                                            MotionClip* clip) {
+  SMD_ASSIGN_OR_RETURN(const LowestVertexTrack track, TrackLowestVertex(body, *clip));
+  ContactGroundingReport report;
+  const std::vector<float> shift = ContactGroundShift(track, clip->fps, options, &report);
+  for (int f = 0; f < clip->num_frames(); ++f) clip->root_translation(f, 1) -= shift[f];
+  return report;
+}
+
+absl::StatusOr<ContactGroundingReport> GroundMeshMotion(const ContactGroundingOptions& options,
+                                                        MeshMotion* motion) {
+  SMD_ASSIGN_OR_RETURN(const LowestVertexTrack track, TrackLowestVertex(*motion));
+  ContactGroundingReport report;
+  const std::vector<float> shift = ContactGroundShift(track, motion->fps, options, &report);
+  for (int f = 0; f < motion->num_frames(); ++f) {
+    for (int v = 0; v < motion->num_vertices(); ++v) motion->vertices(f, v * 3 + 1) -= shift[f];
+    for (int j = 0; j < motion->num_joints(); ++j) motion->joints(f, j * 3 + 1) -= shift[f];
+    if (motion->root_translation.rows() == motion->num_frames()) {
+      motion->root_translation(f, 1) -= shift[f];
+    }
+  }
   return report;
 }
 

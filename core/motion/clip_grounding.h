@@ -1,4 +1,4 @@
-// Putting a motion clip's feet on the ground plane y = 0: per-frame lowest vertex of the
+// Putting a motion's feet on the ground plane y = 0: per-frame lowest vertex of the
 // posed body, and either a constant vertical shift of the root translation (GroundClip)
 // or a per-frame one anchored at detected foot contacts (GroundClipAtContacts).
 //
@@ -7,6 +7,8 @@
 //   // or, for retargeted capture whose stance feet float or sink by a few cm:
 //   SMD_ASSIGN_OR_RETURN(ContactGroundingReport r,
 //                        GroundClipAtContacts(tensors, ContactGroundingOptions{}, &clip));
+//   // or, for a generated mesh sequence (the same rule on its vertices):
+//   SMD_ASSIGN_OR_RETURN(ContactGroundingReport r, GroundMeshMotion({}, &mesh_motion));
 //
 // A constant shift (not per frame) keeps jumps in the air and the vertical motion of the
 // root as it was captured, but cannot undo retargeting error that changes from frame to
@@ -19,6 +21,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/body/body_forward.h"
+#include "core/motion/mesh_motion.h"
 #include "core/motion/motion_clip.h"
 
 namespace smd {
@@ -100,6 +103,23 @@ struct ContactGroundingReport {
 absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTensors& body,
                                                             const ContactGroundingOptions& options,
                                                             MotionClip* clip);
+
+// The same track for a sequence of world-space meshes. INVALID_ARGUMENT for an empty
+// motion or fps <= 0.
+absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const MeshMotion& motion);
+
+// The per-frame vertical shift (metres, to subtract) that GroundClipAtContacts applies,
+// from a lowest-vertex track at `fps`; fills *report.
+std::vector<float> ContactGroundShift(const LowestVertexTrack& track, double fps,
+                                      const ContactGroundingOptions& options,
+                                      ContactGroundingReport* report);
+
+// GroundClipAtContacts for a generated mesh sequence: shifts its vertices, joints and
+// root translation vertically per frame. The model's feet float or sink by a few cm; this
+// puts planted feet on the ground without touching the pose. Errors as the mesh
+// TrackLowestVertex; motion is unchanged on failure.
+absl::StatusOr<ContactGroundingReport> GroundMeshMotion(const ContactGroundingOptions& options,
+                                                        MeshMotion* motion);
 
 }  // namespace smd
 

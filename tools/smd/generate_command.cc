@@ -5,7 +5,8 @@
 //   smd generate ... --action jump --sampler ddpm --steps 100 --out out/jump.npz
 //
 // Output: an OBJ sequence (DIR/frame_000.obj ...) or an .npz (core/export/motion_npz.h),
-// in world space with the root rotation and translation re-applied.
+// in world space with the root rotation and translation re-applied, and the feet put on
+// the ground at their contacts (core/motion/clip_grounding.h GroundMeshMotion).
 #include <ATen/Parallel.h>
 
 #include <chrono>
@@ -20,6 +21,7 @@
 #include "core/geometry/obj_sequence.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
+#include "core/motion/clip_grounding.h"
 #include "core/util/device.h"
 #include "core/util/status_macros.h"
 #include "spdlog/spdlog.h"
@@ -80,6 +82,11 @@ absl::Status RunGenerate(const GenerateArgs& args) {
   }
   SMD_ASSIGN_OR_RETURN(torch::Tensor x0, generator.Generate(z_d, z_s, options));
   MeshMotion motion = ToMeshMotion(bundle, x0, args.k_prime);
+  // The model's feet float or sink by a few cm (docs/MODEL.md); planted feet are put on
+  // the ground by a per-frame vertical shift that leaves the pose alone.
+  SMD_ASSIGN_OR_RETURN(ContactGroundingReport grounding, GroundMeshMotion({}, &motion));
+  spdlog::debug("grounding: {} contact frames, mean shift {:.3f} m", grounding.contact_frames,
+                grounding.mean_shift);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
