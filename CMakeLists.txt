@@ -33,6 +33,7 @@ find_package(BLAS REQUIRED)
 find_library(LAPACKE_LIBRARY lapacke REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(server)
 add_subdirectory(tools)
 
 if(SMD_BUILD_TESTS)

@@ -13,6 +13,7 @@
 #   abseil/spdlog  - Status/StatusOr, flags, logging
 #   gtest/benchmark- tests and benchmarks
 #   cli11/json     - command-line parsing of the smd tool, JSON manifests
+#   grpc/protobuf  - smd-server and smd-client (gRPC 1.51, Protobuf 3.21, protoc plugin)
 set -euo pipefail
 
 packages=(
@@ -23,6 +24,7 @@ packages=(
   libabsl-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev zlib1g-dev
+  libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
 )
 
 SUDO=""

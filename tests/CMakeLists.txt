@@ -13,6 +13,12 @@ foreach(layer_dir ${SMD_TEST_LAYERS})
   endif()
   add_executable(smd_${layer}_tests ${layer_sources})
   target_link_libraries(smd_${layer}_tests PRIVATE smd_core GTest::gtest GTest::gtest_main GTest::gmock)
+  if(layer STREQUAL "server")
+    # Integration tests: a real smd-server process, called through the generated stubs.
+    target_link_libraries(smd_${layer}_tests PRIVATE smd_server_lib)
+    target_compile_definitions(smd_${layer}_tests PRIVATE SMD_SERVER_BINARY="$<TARGET_FILE:smd-server>")
+    add_dependencies(smd_${layer}_tests smd-server)
+  endif()
   # Tests find ../shared/data through SMD_SHARED_DATA (set here, overridable at run time).
   target_compile_definitions(smd_${layer}_tests PRIVATE
     SMD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

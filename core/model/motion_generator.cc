@@ -53,11 +53,63 @@ absl::StatusOr<torch::Tensor> MotionGenerator::ActionEmbedding(const std::string
   return bundle_->dynamic->EncodeActions(ids)[0];
 }
 
+std::vector<torch::Tensor> GuidedPredictions(ModelBundle& bundle,
+                                             const std::vector<DenoiseItem>& items) {
+  torch::NoGradGuard no_grad;
+  const torch::Device device = items.front().x_t.device();
+  int64_t longest = 1;
+  for (const DenoiseItem& item : items) longest = std::max(longest, item.x_t.size(0));
+  std::vector<std::vector<GuidanceRow>> rows(items.size());
+  std::vector<torch::Tensor> x, dynamic, shape, masks;
+  std::vector<int64_t> t;
+  std::vector<uint8_t> keep_d, keep_s;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const DenoiseItem& item = items[i];
+    const int64_t F = item.x_t.size(0);
+    torch::Tensor padded = F == longest ? item.x_t
+                                        : torch::cat({item.x_t, item.x_t.new_zeros({longest - F, item.x_t.size(1), 3})});
+    torch::Tensor mask = torch::zeros({longest}, torch::TensorOptions().dtype(torch::kBool).device(device));
+    mask.slice(0, 0, F).fill_(true);
+    rows[i] = GuidanceRows(item.guidance);
+    for (const GuidanceRow& row : rows[i]) {
+      x.push_back(padded);
+      masks.push_back(mask);
+      dynamic.push_back(item.dynamic);
+      shape.push_back(item.shape);
+      t.push_back(item.timestep);
+      keep_d.push_back(row.dynamic);
+      keep_s.push_back(row.shape);
+    }
+  }
+  auto bools = [&](const std::vector<uint8_t>& v) {
+    return torch::tensor(std::vector<int64_t>(v.begin(), v.end())).to(torch::kBool).to(device);
+  };
+  StaeInput in;
+  in.x_t = torch::stack(x);
+  in.t = torch::tensor(t, torch::kInt64).to(device);
+  in.frame_mask = torch::stack(masks);
+  in.dynamic = torch::stack(dynamic);
+  in.shape = torch::stack(shape);
+  in.keep_dynamic = bools(keep_d);
+  in.keep_shape = bools(keep_s);
+  torch::Tensor out = bundle.stae->forward(in);  // [rows, longest, k + 2, 3]
+  std::vector<torch::Tensor> result;
+  int64_t offset = 0;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const int64_t R = static_cast<int64_t>(rows[i].size());
+    torch::Tensor mine = out.slice(0, offset, offset + R).slice(1, 0, items[i].x_t.size(0));
+    result.push_back(CombineGuidance(rows[i], mine));
+    offset += R;
+  }
+  return result;
+}
+
 torch::Tensor MotionGenerator::GuidedPrediction(const torch::Tensor& x_t, int timestep,
                                                 const torch::Tensor& dynamic,
                                                 const torch::Tensor& shape,
                                                 const torch::Tensor& frame_mask,
                                                 const GuidanceScales& guidance) {
+  torch::NoGradGuard no_grad;
   const std::vector<GuidanceRow> rows = GuidanceRows(guidance);
   const int64_t B = x_t.size(0), R = static_cast<int64_t>(rows.size());
   const torch::TensorOptions bools = torch::TensorOptions().dtype(torch::kBool).device(x_t.device());

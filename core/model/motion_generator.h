@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -39,6 +40,24 @@ struct GenerateOptions {
   SamplerSpec sampler;  // default DDIM-50
   GuidanceScales guidance;
 };
+
+// One motion's share of a batched denoising step: the server advances many requests, each
+// at its own timestep of its own sampler with its own conditions and guidance, in one
+// forward (GuidedPredictions).
+struct DenoiseItem {
+  torch::Tensor x_t;      // [F, k + 2, 3] normalised
+  int timestep = 1;
+  torch::Tensor dynamic;  // [latent]
+  torch::Tensor shape;    // [shape_dim]
+  GuidanceScales guidance;
+};
+
+// The guided x0 prediction [F_i, k + 2, 3] of every item, from one STAE forward over all
+// their guidance rows (Eq. 15; rows of weight 0 skipped), padded to the longest item and
+// masked, so each result equals the item's prediction alone up to float rounding.
+// REQUIRES: items not empty, tensors on the bundle's device, valid guidance.
+std::vector<torch::Tensor> GuidedPredictions(ModelBundle& bundle,
+                                             const std::vector<DenoiseItem>& items);
 
 class MotionGenerator {
  public:

@@ -1,5 +1,7 @@
 // Properties of the bundled default model, models/smd-default.smdmodel: the model users
 // get, checked on bodies it never saw.
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -11,6 +13,7 @@
 #include "core/eval/physical_metrics.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
+#include "core/motion/clip_grounding.h"
 
 namespace smd {
 namespace {
@@ -104,21 +107,28 @@ TEST(BundledModel, WalkPromptKeepsTheBodyUprightAndAboveGround) {
   }
 }
 
-// What a walk must also do, and the default model does not yet (issue 5 note): travel
-// (measured 0.3 m in 4 s) with the feet on the ground (measured 9 cm mean floating).
+// "a person walks forward" travels at walking pace (the data's walks: 1-1.5 m/s) with
+// the feet on the ground. Measured on the model's own output (before the contact grounding
+// smd generate adds) and after it.
 TEST(BundledModel, WalkPromptTravelsWithFeetOnTheGround) {
   Bundled* b = Shared();
   ASSERT_NE(b, nullptr);
-  MeshMotion m = Walk(*b);
+  MeshMotion m = Walk(*b);  // 80 frames = 4 s
   const Eigen::Vector3f start = m.root_translation.row(0).transpose();
   const Eigen::Vector3f end = m.root_translation.row(m.num_frames() - 1).transpose();
   const float travelled = std::hypot(end.x() - start.x(), end.z() - start.z());
-  PhysicalMetrics pm = *ComputePhysicalMetrics(m.vertices, m.num_vertices(),
-                                               {b->bundle.body.left_foot, b->bundle.body.right_foot});
-  if (travelled < 1.0f || pm.floating_mm > 50) {
-    GTEST_SKIP() << "known defect of the default model: travelled " << travelled
-                 << " m in 4 s, floating " << pm.floating_mm << " mm";
-  }
+  std::printf("walk: travelled %.2f m in 4 s\n", travelled);
+  EXPECT_GT(travelled, 2.0f);
+  EXPECT_LT(travelled, 8.0f);
+  const std::vector<std::vector<int>> feet = {b->bundle.body.left_foot, b->bundle.body.right_foot};
+  PhysicalMetrics raw = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
+  ASSERT_TRUE(GroundMeshMotion({}, &m).ok());
+  PhysicalMetrics grounded = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
+  std::printf("walk: floating %.1f mm, penetration %.1f mm raw; %.1f / %.1f mm grounded\n",
+              raw.floating_mm, raw.penetration_mm, grounded.floating_mm, grounded.penetration_mm);
+  EXPECT_LT(raw.floating_mm + raw.penetration_mm, 60.0);
+  EXPECT_LT(grounded.floating_mm, 15.0);
+  EXPECT_LT(grounded.max_penetration_mm, 1e-3);
 }
 
 }  // namespace

@@ -186,6 +186,33 @@ TEST(MotionGenerator, GuidanceZeroIsUnconditionalAndOneZeroIsDynamicOnly) {
                               u + 0.85 * (d - u) + 0.7 * (s - u), 1e-4, 1e-5));
 }
 
+TEST(GuidedPredictions, EachItemOfAMixedBatchEqualsItsPredictionAlone) {
+  // What the server's scheduler does: requests at different timesteps, lengths, conditions
+  // and guidance in one forward.
+  torch::manual_seed(9);
+  ModelBundle bundle = TinyBundle();
+  MotionGenerator gen(&bundle);
+  torch::NoGradGuard no_grad;
+  const StaeConfig& c = bundle.config;
+  std::vector<DenoiseItem> items;
+  const int frames[] = {5, 12, 9, 16};
+  const GuidanceScales guidance[] = {{0.85f, 0.7f}, {1, 0}, {0, 0}, {2.0f, 0.3f}};
+  for (int i = 0; i < 4; ++i) {
+    items.push_back({torch::randn({frames[i], c.k + 2, 3}), 10 + 200 * i, torch::randn({c.latent}),
+                     torch::randn({c.shape_dim}), guidance[i]});
+  }
+  std::vector<torch::Tensor> batched = GuidedPredictions(bundle, items);
+  ASSERT_EQ(batched.size(), items.size());
+  for (size_t i = 0; i < items.size(); ++i) {
+    const DenoiseItem& it = items[i];
+    torch::Tensor alone = gen.GuidedPrediction(
+        it.x_t.unsqueeze(0), it.timestep, it.dynamic.unsqueeze(0), it.shape.unsqueeze(0),
+        torch::ones({1, it.x_t.size(0)}, torch::kBool), it.guidance)[0];
+    EXPECT_EQ(batched[i].sizes(), alone.sizes());
+    EXPECT_LT((batched[i] - alone).abs().max().item<float>(), 1e-4f) << "item " << i;
+  }
+}
+
 TEST(MotionGenerator, SameSeedSameMotionAndWorldSpaceOutput) {
   torch::manual_seed(5);
   ModelBundle bundle = TinyBundle();

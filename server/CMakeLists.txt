@@ -1,0 +1,30 @@
+# smd-server and the generated smd.v1 API (also used by smd-client and the tests).
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+set(SMD_PROTO ${PROJECT_SOURCE_DIR}/proto/smd/v1/smd.proto)
+set(SMD_PROTO_OUT ${CMAKE_CURRENT_BINARY_DIR}/proto)
+set(SMD_PROTO_SRCS ${SMD_PROTO_OUT}/smd/v1/smd.pb.cc ${SMD_PROTO_OUT}/smd/v1/smd.grpc.pb.cc)
+set(SMD_PROTO_HDRS ${SMD_PROTO_OUT}/smd/v1/smd.pb.h ${SMD_PROTO_OUT}/smd/v1/smd.grpc.pb.h)
+add_custom_command(
+  OUTPUT ${SMD_PROTO_SRCS} ${SMD_PROTO_HDRS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SMD_PROTO_OUT}
+  COMMAND protobuf::protoc
+    --proto_path=${PROJECT_SOURCE_DIR}/proto
+    --cpp_out=${SMD_PROTO_OUT}
+    --grpc_out=${SMD_PROTO_OUT}
+    --plugin=protoc-gen-grpc=$<TARGET_FILE:gRPC::grpc_cpp_plugin>
+    ${SMD_PROTO}
+  DEPENDS ${SMD_PROTO}
+  COMMENT "protoc smd/v1/smd.proto")
+add_library(smd_proto STATIC ${SMD_PROTO_SRCS})
+target_include_directories(smd_proto PUBLIC ${SMD_PROTO_OUT})
+target_link_libraries(smd_proto PUBLIC gRPC::grpc++ protobuf::libprotobuf)
+
+add_library(smd_server_lib STATIC scheduler.cc request_validation.cc embedding_cache.cc motion_service.cc)
+target_include_directories(smd_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(smd_server_lib PUBLIC smd_core smd_proto)
+
+add_executable(smd-server main.cc)
+target_link_libraries(smd-server PRIVATE smd_server_lib gRPC::grpc++_reflection
+  absl::flags absl::flags_parse absl::flags_usage)

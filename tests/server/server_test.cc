@@ -1,0 +1,372 @@
+// smd-server as a client sees it: a real server process on loopback with the bundled
+// default model, called through the generated smd.v1 stubs.
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "core/body/body_forward.h"
+#include "core/model/model_bundle.h"
+#include "core/model/motion_generator.h"
+#include "smd/v1/smd.grpc.pb.h"
+#include "tests/server/server_process.h"
+
+namespace smd {
+namespace {
+
+// The bundled default model, or $SMD_TEST_MODEL (any bundle of the procedural body).
+std::string BundledModel() {
+  const char* model = std::getenv("SMD_TEST_MODEL");
+  return model != nullptr ? model : std::string(SMD_SOURCE_DIR) + "/models/smd-default.smdmodel";
+}
+
+// One server and the model for the whole binary: loading takes a second, and the tests
+// below do not change server state except where they start their own.
+struct Shared {
+  testing::ServerProcess server{{"--model", BundledModel(), "--max_queue", "8", "--max_rows", "48"}};
+  ModelBundle bundle;
+  std::unique_ptr<v1::MotionService::Stub> stub;
+  std::string body_vertices;  // the template, packed
+};
+
+Shared* Get() {
+  static Shared* shared = [] {
+    auto* s = new Shared;
+    EXPECT_TRUE(s->server.Start()) << s->server.error();
+    s->bundle = *LoadModelBundle(BundledModel(), torch::kCPU);
+    s->stub = v1::MotionService::NewStub(s->server.Channel());
+    torch::Tensor v = s->bundle.body.template_vertices.contiguous();
+    s->body_vertices.assign(static_cast<const char*>(v.data_ptr()), v.numel() * 4);
+    return s;
+  }();
+  return shared;
+}
+
+v1::GenerateMotionRequest WalkRequest(const Shared& s, uint64_t seed, int frames = 24) {
+  v1::GenerateMotionRequest r;
+  r.mutable_body()->set_vertices(s.body_vertices);
+  r.set_text("a person walks forward");
+  r.set_frames(frames);
+  r.set_sampler(v1::SAMPLER_DDIM);
+  r.set_steps(10);
+  r.set_seed(seed);
+  r.mutable_outputs()->set_coefficients(true);
+  r.mutable_outputs()->set_vertices(true);
+  r.mutable_outputs()->set_joints(true);
+  return r;
+}
+
+struct Result {
+  grpc::Status status;
+  std::vector<v1::GenerateMotionResponse> responses;
+  int accepted = 0, progress = 0, done = 0;
+  std::vector<float> root_rotation, root_translation, coefficients, vertices, joints;
+  int frames = 0;
+};
+
+void Append(const std::string& bytes, std::vector<float>* out) {
+  const size_t n = bytes.size() / sizeof(float);
+  const size_t at = out->size();
+  out->resize(at + n);
+  std::memcpy(out->data() + at, bytes.data(), n * sizeof(float));
+}
+
+Result Call(v1::MotionService::Stub& stub, const v1::GenerateMotionRequest& request,
+            std::chrono::milliseconds deadline = std::chrono::milliseconds(0)) {
+  grpc::ClientContext context;
+  if (deadline.count() > 0) context.set_deadline(std::chrono::system_clock::now() + deadline);
+  Result r;
+  std::unique_ptr<grpc::ClientReader<v1::GenerateMotionResponse>> reader = stub.GenerateMotion(&context, request);
+  v1::GenerateMotionResponse response;
+  int expected_first = 0;
+  while (reader->Read(&response)) {
+    switch (response.event_case()) {
+      case v1::GenerateMotionResponse::kAccepted:
+        ++r.accepted;
+        EXPECT_EQ(r.progress, 0) << "Accepted must come first";
+        break;
+      case v1::GenerateMotionResponse::kProgress: ++r.progress; break;
+      case v1::GenerateMotionResponse::kChunk: {
+        const v1::MotionChunk& c = response.chunk();
+        EXPECT_EQ(c.first_frame(), expected_first) << "chunks arrive in frame order";
+        expected_first += c.frame_count();
+        Append(c.root_rotation(), &r.root_rotation);
+        Append(c.root_translation(), &r.root_translation);
+        Append(c.coefficients(), &r.coefficients);
+        Append(c.vertices(), &r.vertices);
+        Append(c.joints(), &r.joints);
+        break;
+      }
+      case v1::GenerateMotionResponse::kDone: ++r.done; break;
+      default: ADD_FAILURE() << "empty response";
+    }
+    r.responses.push_back(response);
+  }
+  r.frames = expected_first;
+  r.status = reader->Finish();
+  return r;
+}
+
+float MaxDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) return 1e9f;
+  float m = 0;
+  for (size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+TEST(Server, ModelInfoDescribesTheLoadedBundle) {
+  Shared* s = Get();
+  grpc::ClientContext context;
+  v1::ModelInfo info;
+  ASSERT_TRUE(s->stub->GetModelInfo(&context, {}, &info).ok());
+  EXPECT_EQ(info.k(), s->bundle.config.k);
+  EXPECT_EQ(info.num_vertices(), s->bundle.body.num_vertices());
+  EXPECT_FLOAT_EQ(info.fps(), s->bundle.fps);
+  ASSERT_EQ(info.actions_size(), static_cast<int>(s->bundle.action_names.size()));
+  EXPECT_EQ(info.actions(0), s->bundle.action_names[0]);
+  EXPECT_EQ(info.max_queue(), 8);
+}
+
+TEST(Server, GeneratesAllOutputsInChunksThatDecodeWithTheBasis) {
+  Shared* s = Get();
+  v1::GenerateMotionRequest request = WalkRequest(*s, 7);
+  request.set_frames_per_chunk(5);  // 24 frames -> 5 chunks
+  request.set_preview_every(5);
+  Result r = Call(*s->stub, request);
+  ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  EXPECT_EQ(r.accepted, 1);
+  EXPECT_EQ(r.progress, 10);
+  EXPECT_EQ(r.done, 1);
+  ASSERT_EQ(r.frames, 24);
+  const int k = s->bundle.config.k, N = s->bundle.body.num_vertices();
+  const int J = static_cast<int>(s->bundle.body.parents.size());
+  ASSERT_EQ(r.coefficients.size(), size_t(24) * k * 3);
+  ASSERT_EQ(r.vertices.size(), size_t(24) * N * 3);
+  ASSERT_EQ(r.joints.size(), size_t(24) * J * 3);
+  EXPECT_EQ(r.responses.back().done().frames(), 24);
+  EXPECT_EQ(r.responses.back().done().seed(), 7u);
+
+  // Client-side decoding: V = R (U C) + p with the streamed basis equals the vertex output.
+  grpc::ClientContext context;
+  auto reader = s->stub->GetSpectralBasis(&context, {});
+  std::vector<float> basis;
+  v1::SpectralBasisChunk chunk;
+  while (reader->Read(&chunk)) {
+    EXPECT_EQ(chunk.first_vertex() * k, static_cast<int>(basis.size()));
+    Append(chunk.values(), &basis);
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_EQ(basis.size(), size_t(N) * k);
+  torch::Tensor U = torch::from_blob(basis.data(), {N, k});
+  torch::Tensor C = torch::from_blob(r.coefficients.data(), {24, k, 3});
+  torch::Tensor rot = *AxisAngleToMatrix(torch::from_blob(r.root_rotation.data(), {24, 3}));
+  torch::Tensor p = torch::from_blob(r.root_translation.data(), {24, 1, 3});
+  torch::Tensor decoded = U.matmul(C).matmul(rot.transpose(1, 2)) + p;
+  torch::Tensor streamed = torch::from_blob(r.vertices.data(), {24, N, 3});
+  EXPECT_LT((decoded - streamed).abs().max().item<float>(), 1e-4f);
+}
+
+TEST(Server, SameSeedSameMotionAloneAmongOthersAndOffline) {
+  Shared* s = Get();
+  const v1::GenerateMotionRequest request = WalkRequest(*s, 42);
+  Result alone = Call(*s->stub, request);
+  ASSERT_TRUE(alone.status.ok()) << alone.status.error_message();
+
+  // The same request among 7 different ones (other seeds, lengths, samplers, guidance).
+  std::vector<Result> results(8);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 8; ++i) {
+    threads.emplace_back([&, i] {
+      v1::GenerateMotionRequest r = i == 3 ? request : WalkRequest(*s, 100 + i, 12 + 4 * i);
+      if (i % 2 == 1 && i != 3) r.set_sampler(v1::SAMPLER_DDPM);
+      if (i == 5) r.set_action(s->bundle.action_names[1]);
+      if (i == 6) r.set_guidance_shape(0);
+      results[i] = Call(*s->stub, r);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (const Result& r : results) ASSERT_TRUE(r.status.ok()) << r.status.error_message();
+  EXPECT_LT(MaxDifference(results[3].coefficients, alone.coefficients), 1e-4f);
+  EXPECT_LT(MaxDifference(results[3].root_translation, alone.root_translation), 1e-4f);
+
+  // And the offline generator (smd generate's path) gives the same motion.
+  MotionGenerator gen(&s->bundle);
+  Vertices v = s->bundle.body.TemplateMesh().vertices;
+  GenerateOptions o;
+  o.frames = 24;
+  o.seed = 42;
+  o.sampler = {SamplerKind::kDdim, 10};
+  torch::Tensor x0 = *gen.Generate(*gen.TextEmbedding("a person walks forward"), *gen.ShapeEmbedding(v), o);
+  const int k = s->bundle.config.k;
+  torch::Tensor served = torch::from_blob(alone.coefficients.data(), {24, k, 3});
+  EXPECT_LT((x0.slice(1, 0, k) - served).abs().max().item<float>(), 1e-4f);
+}
+
+TEST(Server, RefusesBadRequestsNamingTheField) {
+  Shared* s = Get();
+  struct Case {
+    std::string field;
+    std::function<void(v1::GenerateMotionRequest*)> change;
+  };
+  std::vector<Case> cases = {
+      {"body.vertices", [](auto* r) { r->mutable_body()->set_vertices(std::string(120, '\0')); }},
+      {"body.vertices", [](auto* r) {
+         std::string v = r->body().vertices();
+         const float nan = std::nanf("");
+         std::memcpy(v.data() + 40, &nan, 4);
+         r->mutable_body()->set_vertices(v);
+       }},
+      {"body.vertices", [](auto* r) {
+         std::string v = r->body().vertices();
+         const float far = 25.0f;
+         std::memcpy(v.data(), &far, 4);
+         r->mutable_body()->set_vertices(v);
+       }},
+      {"body", [](auto* r) { r->clear_body(); }},
+      {"action", [](auto* r) { r->set_action("moonwalk"); }},
+      {"text", [](auto* r) { r->set_text("  "); }},
+      {"text", [](auto* r) { r->set_text(std::string(5000, 'a')); }},
+      {"frames", [](auto* r) { r->set_frames(0); }},
+      {"frames", [](auto* r) { r->set_frames(100000); }},
+      {"steps", [](auto* r) { r->set_steps(100000); }},
+      {"guidance_dynamic", [](auto* r) { r->set_guidance_dynamic(-1); }},
+      {"coefficient_count", [](auto* r) { r->set_coefficient_count(100000); }},
+      {"outputs", [](auto* r) { r->clear_outputs(); }},
+      {"fps", [](auto* r) { r->set_fps(33); }},
+  };
+  for (const Case& c : cases) {
+    v1::GenerateMotionRequest r = WalkRequest(*s, 1);
+    c.change(&r);
+    Result result = Call(*s->stub, r);
+    EXPECT_EQ(result.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << c.field;
+    EXPECT_EQ(result.status.error_message().rfind(c.field + ":", 0), 0u)
+        << "message should start with the field: " << result.status.error_message();
+    EXPECT_TRUE(result.responses.empty());
+  }
+}
+
+TEST(Server, ShortDeadlineEndsWithDeadlineExceeded) {
+  Shared* s = Get();
+  v1::GenerateMotionRequest r = WalkRequest(*s, 3, 120);
+  r.set_sampler(v1::SAMPLER_DDPM);
+  r.set_steps(1000);
+  Result result = Call(*s->stub, r, std::chrono::milliseconds(300));
+  EXPECT_EQ(result.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  // The server is still serving.
+  Result after = Call(*s->stub, WalkRequest(*s, 4, 8));
+  EXPECT_TRUE(after.status.ok()) << after.status.error_message();
+}
+
+TEST(Server, CancelledCallFreesItsPlaceAndOthersStillFinish) {
+  Shared* s = Get();
+  v1::GenerateMotionRequest slow = WalkRequest(*s, 5, 120);
+  slow.set_sampler(v1::SAMPLER_DDPM);
+  slow.set_steps(1000);
+  grpc::ClientContext context;
+  auto reader = s->stub->GenerateMotion(&context, slow);
+  v1::GenerateMotionResponse response;
+  ASSERT_TRUE(reader->Read(&response));  // Accepted
+  ASSERT_TRUE(reader->Read(&response));  // first Progress: it is running
+  context.TryCancel();
+  while (reader->Read(&response)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  const auto start = std::chrono::steady_clock::now();
+  Result after = Call(*s->stub, WalkRequest(*s, 6, 8));
+  EXPECT_TRUE(after.status.ok()) << after.status.error_message();
+  // Not a timing assertion on speed: the cancelled DDPM-1000 alone would take ~20 s more.
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(15));
+}
+
+TEST(Server, OverloadIsResourceExhaustedAndHealthStaysServing) {
+  Shared* s = Get();
+  // max_queue 8: 16 slow requests at once, more than the rows and the queue hold.
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::GenerateMotionResponse>>> readers;
+  for (int i = 0; i < 40; ++i) {
+    v1::GenerateMotionRequest r = WalkRequest(*s, 200 + i, 60);
+    r.set_steps(200);
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    readers.push_back(s->stub->GenerateMotion(contexts.back().get(), r));
+  }
+  int exhausted = 0;
+  for (size_t i = 0; i < readers.size(); ++i) {
+    v1::GenerateMotionResponse response;
+    if (!readers[i]->Read(&response)) {
+      grpc::Status st = readers[i]->Finish();
+      if (st.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) ++exhausted;
+      readers[i].reset();
+    }
+  }
+  EXPECT_GT(exhausted, 0);
+  grpc::ClientContext health_context;
+  auto channel = s->server.Channel();
+  grpc::GenericStub generic(channel);
+  // The standard health service answers SERVING (checked through its serialized reply).
+  grpc::Slice empty_message("");  // HealthCheckRequest{service: ""}: the whole server
+  grpc::ByteBuffer request(&empty_message, 1), reply;
+  grpc::Status health = grpc::Status::OK;
+  {
+    grpc::ClientContext ctx;
+    std::mutex mu;
+    std::condition_variable cv;
+    bool finished = false;
+    generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &reply,
+                      [&](grpc::Status st) {
+                        std::lock_guard<std::mutex> lock(mu);
+                        health = st;
+                        finished = true;
+                        cv.notify_one();
+                      });
+    std::unique_lock<std::mutex> lock(mu);
+    cv.wait(lock, [&] { return finished; });
+  }
+  ASSERT_TRUE(health.ok()) << health.error_message();
+  std::vector<grpc::Slice> slices;
+  ASSERT_TRUE(reply.Dump(&slices).ok());
+  std::string bytes;
+  for (const grpc::Slice& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  EXPECT_EQ(bytes, std::string("\x08\x01", 2));  // HealthCheckResponse{status: SERVING}
+  for (auto& c : contexts) c->TryCancel();
+  for (auto& r : readers) {
+    if (r == nullptr) continue;
+    v1::GenerateMotionResponse response;
+    while (r->Read(&response)) {
+    }
+    r->Finish();
+  }
+}
+
+TEST(ServerProcessLifecycle, SigtermDrainsRunningWorkAndExitsZero) {
+  testing::ServerProcess server({"--model", BundledModel()});
+  ASSERT_TRUE(server.Start()) << server.error();
+  auto stub = v1::MotionService::NewStub(server.Channel());
+  Shared* s = Get();
+  Result result;
+  std::thread call([&] { result = Call(*stub, WalkRequest(*s, 9, 40)); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(server.Terminate(), 0);
+  call.join();
+  // Started before the signal, so it finished (or, if it had not reached the server yet,
+  // was refused as UNAVAILABLE): never cut off half-way.
+  if (result.status.ok()) {
+    EXPECT_EQ(result.frames, 40);
+  } else {
+    EXPECT_EQ(result.status.error_code(), grpc::StatusCode::UNAVAILABLE) << result.status.error_message();
+  }
+}
+
+}  // namespace
+}  // namespace smd
