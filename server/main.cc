@@ -5,7 +5,11 @@
 //
 // On SIGTERM or SIGINT: health goes NOT_SERVING, new generations get UNAVAILABLE, running
 // and queued ones finish (those still running after --grace_seconds are cancelled), exit 0.
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -35,18 +39,34 @@ ABSL_FLAG(int, default_steps, 50, "denoising steps when a request gives none");
 ABSL_FLAG(double, grace_seconds, 30, "on SIGTERM, how long running generations may take to finish");
 ABSL_FLAG(int, max_chunk_bytes, 3 << 20, "payload bytes per streamed MotionChunk");
 
+namespace {
+
+int signal_pipe[2] = {-1, -1};
+
+void OnSignal(int signal) {
+  const unsigned char byte = static_cast<unsigned char>(signal);
+  [[maybe_unused]] ssize_t n = write(signal_pipe[1], &byte, 1);  // async-signal-safe
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage("serves shape-conditioned motion generation over gRPC");
   absl::ParseCommandLine(argc, argv);
   // Logs on stderr; stdout carries only the "listening" line that scripts and tests read.
   spdlog::set_default_logger(spdlog::stderr_color_mt("smd-server"));
-  // Signals are taken by sigwait below: block them before any thread starts, so every
-  // thread inherits the mask.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // SIGTERM/SIGINT only write a byte to a pipe; main waits on it. (A handler, not a
+  // blocked mask with sigwait: libraries start threads before main, e.g. OpenBLAS, and a
+  // signal delivered to one of those would take the default action and kill the process.)
+  if (pipe(signal_pipe) != 0) {
+    spdlog::error("pipe: {}", std::strerror(errno));
+    return 1;
+  }
+  struct sigaction action = {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
 
   absl::StatusOr<c10::Device> device = smd::ParseDevice(absl::GetFlag(FLAGS_device));
   if (!device.ok()) {
@@ -87,9 +107,11 @@ int main(int argc, char** argv) {
   spdlog::info("model {} (k = {}, {} actions) on {}", model_path, bundle->config.k,
                bundle->action_names.size(), device->str());
 
-  int signal = 0;
-  sigwait(&signals, &signal);
-  spdlog::info("signal {}: draining (grace {} s)", signal, absl::GetFlag(FLAGS_grace_seconds));
+  unsigned char signal = 0;
+  while (read(signal_pipe[0], &signal, 1) != 1 && errno == EINTR) {
+  }
+  spdlog::info("signal {}: draining (grace {} s)", static_cast<int>(signal),
+               absl::GetFlag(FLAGS_grace_seconds));
   server->GetHealthCheckService()->SetServingStatus(false);
   service.StopAccepting();
   server->Shutdown(std::chrono::system_clock::now() +

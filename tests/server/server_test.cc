@@ -35,7 +35,7 @@ std::string BundledModel() {
 // One server and the model for the whole binary: loading takes a second, and the tests
 // below do not change server state except where they start their own.
 struct Shared {
-  testing::ServerProcess server{{"--model", BundledModel(), "--max_queue", "8", "--max_rows", "48"}};
+  testing::ServerProcess server{{"--model", BundledModel(), "--max_queue", "32", "--max_rows", "48"}};
   ModelBundle bundle;
   std::unique_ptr<v1::MotionService::Stub> stub;
   std::string body_vertices;  // the template, packed
@@ -136,7 +136,7 @@ TEST(Server, ModelInfoDescribesTheLoadedBundle) {
   EXPECT_FLOAT_EQ(info.fps(), s->bundle.fps);
   ASSERT_EQ(info.actions_size(), static_cast<int>(s->bundle.action_names.size()));
   EXPECT_EQ(info.actions(0), s->bundle.action_names[0]);
-  EXPECT_EQ(info.max_queue(), 8);
+  EXPECT_EQ(info.max_queue(), 32);
 }
 
 TEST(Server, GeneratesAllOutputsInChunksThatDecodeWithTheBasis) {
@@ -212,6 +212,29 @@ TEST(Server, SameSeedSameMotionAloneAmongOthersAndOffline) {
   const int k = s->bundle.config.k;
   torch::Tensor served = torch::from_blob(alone.coefficients.data(), {24, k, 3});
   EXPECT_LT((x0.slice(1, 0, k) - served).abs().max().item<float>(), 1e-4f);
+}
+
+TEST(Server, SixteenConcurrentRequestsAllSucceed) {
+  Shared* s = Get();
+  std::vector<Result> results(16);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 16; ++i) {
+    threads.emplace_back([&, i] {
+      v1::GenerateMotionRequest r = WalkRequest(*s, 300 + i, 10 + i);
+      r.set_action(s->bundle.action_names[i % s->bundle.action_names.size()]);
+      r.mutable_outputs()->set_vertex_format(i % 2 ? v1::VERTEX_FORMAT_FLOAT16 : v1::VERTEX_FORMAT_FLOAT32);
+      results[i] = Call(*s->stub, r);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  const int N = s->bundle.body.num_vertices();
+  for (int i = 0; i < 16; ++i) {
+    ASSERT_TRUE(results[i].status.ok()) << i << ": " << results[i].status.error_message();
+    EXPECT_EQ(results[i].frames, 10 + i);
+    EXPECT_EQ(results[i].done, 1);
+    // float16 vertices are half the bytes (read here as float32 pairs).
+    EXPECT_EQ(results[i].vertices.size(), size_t(10 + i) * N * 3 / (i % 2 ? 2 : 1));
+  }
 }
 
 TEST(Server, RefusesBadRequestsNamingTheField) {
@@ -292,10 +315,10 @@ TEST(Server, CancelledCallFreesItsPlaceAndOthersStillFinish) {
 
 TEST(Server, OverloadIsResourceExhaustedAndHealthStaysServing) {
   Shared* s = Get();
-  // max_queue 8: 16 slow requests at once, more than the rows and the queue hold.
+  // 100 slow requests at once, more than the rows (16 requests) and the queue (32) hold.
   std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
   std::vector<std::unique_ptr<grpc::ClientReader<v1::GenerateMotionResponse>>> readers;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 100; ++i) {
     v1::GenerateMotionRequest r = WalkRequest(*s, 200 + i, 60);
     r.set_steps(200);
     contexts.push_back(std::make_unique<grpc::ClientContext>());
