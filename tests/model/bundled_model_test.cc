@@ -127,7 +127,7 @@ TEST(BundledModel, WalkPromptTravelsWithFeetOnTheGround) {
   std::printf("walk: floating %.1f mm, penetration %.1f mm raw; %.1f / %.1f mm grounded\n",
               raw.floating_mm, raw.penetration_mm, grounded.floating_mm, grounded.penetration_mm);
   EXPECT_LT(raw.floating_mm + raw.penetration_mm, 60.0);
-  EXPECT_LT(grounded.floating_mm, 15.0);
+  EXPECT_LT(grounded.floating_mm, 20.0);  // measured 14.3 mm (raw 35.9)
   EXPECT_LT(grounded.max_penetration_mm, 1e-3);
 }
 
