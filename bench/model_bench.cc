@@ -85,11 +85,12 @@ void BM_Sample(benchmark::State& state) {
   SamplingPlan plan = *SamplingPlan::Create(gen.schedule(), {kind, steps});
   torch::NoGradGuard no_grad;
   torch::Tensor z_d = torch::randn({B, c.latent}), z_s = torch::randn({B, c.shape_dim});
-  torch::Tensor mask = torch::ones({B, F}, torch::kBool);
   for (auto _ : state) {
     torch::Tensor x = torch::randn({B, F, c.k + 2, 3});
     for (int i = 0; i < plan.num_steps(); ++i) {
-      torch::Tensor x0 = gen.GuidedPrediction(x, plan.timestep(i), z_d, z_s, mask, {0.85f, 0.7f});
+      std::vector<DenoiseItem> items;
+      for (int64_t b = 0; b < B; ++b) items.push_back({x[b], plan.timestep(i), z_d[b], z_s[b], {0.85f, 0.7f}});
+      torch::Tensor x0 = torch::stack(GuidedPredictions(*bundle, items));
       x = plan.Step(i, x, x0, plan.NeedsNoise(i) ? torch::randn_like(x) : torch::Tensor());
     }
     benchmark::DoNotOptimize(x);

@@ -218,26 +218,24 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
     const std::string shape_key = EmbeddingCache::Key("body", request->body().vertices());
     const std::string dynamic_key = spec->text.empty() ? EmbeddingCache::Key("action", spec->action)
                                                        : EmbeddingCache::Key("text", spec->text);
-    std::optional<torch::Tensor> shape = shapes_.Get(shape_key);
-    if (!shape.has_value()) {
-      absl::StatusOr<torch::Tensor> z = generator.ShapeEmbedding(spec->target);
-      if (!z.ok()) {
-        writer->Close(ToGrpc(z.status()));
+    auto cached = [](EmbeddingCache& cache, const std::string& key,
+                     const std::function<absl::StatusOr<torch::Tensor>()>& compute)
+        -> absl::StatusOr<torch::Tensor> {
+      if (std::optional<torch::Tensor> hit = cache.Get(key)) return *hit;
+      absl::StatusOr<torch::Tensor> z = compute();
+      if (z.ok()) cache.Put(key, *z);
+      return z;
+    };
+    absl::StatusOr<torch::Tensor> shape =
+        cached(shapes_, shape_key, [&] { return generator.ShapeEmbedding(spec->target); });
+    absl::StatusOr<torch::Tensor> dynamic = cached(conditions_, dynamic_key, [&] {
+      return spec->text.empty() ? generator.ActionEmbedding(spec->action) : generator.TextEmbedding(spec->text);
+    });
+    for (const absl::Status& st : {shape.status(), dynamic.status()}) {
+      if (!st.ok()) {
+        writer->Close(ToGrpc(st));
         return writer;
       }
-      shape = *z;
-      shapes_.Put(shape_key, *shape);
-    }
-    std::optional<torch::Tensor> dynamic = conditions_.Get(dynamic_key);
-    if (!dynamic.has_value()) {
-      absl::StatusOr<torch::Tensor> z = spec->text.empty() ? generator.ActionEmbedding(spec->action)
-                                                           : generator.TextEmbedding(spec->text);
-      if (!z.ok()) {
-        writer->Close(ToGrpc(z.status()));
-        return writer;
-      }
-      dynamic = *z;
-      conditions_.Put(dynamic_key, *dynamic);
     }
     job->shape = *shape;
     job->dynamic = *dynamic;

@@ -7,7 +7,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/model/motion_generator.h"
-#include "core/model/root_trajectory.h"
 #include "spdlog/spdlog.h"
 
 namespace smd::server {
@@ -58,16 +57,6 @@ int64_t Scheduler::StepsLeftLocked() const {
   int64_t steps = active_steps_left_;
   for (const auto& job : queue_) steps += job->sampler.steps;
   return steps;
-}
-
-SchedulerStats Scheduler::Stats() const {
-  std::lock_guard<std::mutex> lock(mu_);
-  SchedulerStats s;
-  s.active = active_;
-  s.queued = static_cast<int>(queue_.size());
-  s.pending_steps = StepsLeftLocked();
-  s.mean_step_seconds = mean_step_seconds_;
-  return s;
 }
 
 std::pair<double, double> Scheduler::Estimate(const GenerationJob& job) const {
@@ -169,14 +158,14 @@ void Scheduler::StepAll() {
     }
     torch::Tensor preview;
     if (s.job->preview_every > 0 && s.step % s.job->preview_every == 0 && s.step < s.plan.num_steps()) {
-      preview = FromRootVelocity(bundle_->normalizer.Denormalize(x0_hat[i])).to(torch::kCPU);
+      preview = DecodeSample(*bundle_, x0_hat[i]).to(torch::kCPU);
     }
     if (s.job->on_progress) s.job->on_progress(s.step, s.plan.num_steps(), preview);
   }
   for (size_t i = slots_.size(); i-- > 0;) {
     Slot& s = slots_[i];
     if (s.step < s.plan.num_steps()) continue;
-    torch::Tensor x0 = FromRootVelocity(bundle_->normalizer.Denormalize(s.x)).to(torch::kCPU);
+    torch::Tensor x0 = DecodeSample(*bundle_, s.x).to(torch::kCPU);
     Retire(i, std::move(x0));
   }
 }

@@ -71,12 +71,6 @@ struct SchedulerOptions {
   int max_queue = 64;  // waiting requests; Submit refuses beyond this
 };
 
-struct SchedulerStats {
-  int active = 0, queued = 0;
-  int64_t pending_steps = 0;  // denoising steps left over active and queued requests
-  double mean_step_seconds = 0;  // recent forward+update time of one batched step
-};
-
 class Scheduler {
  public:
   // `bundle` must outlive the scheduler. Starts the denoising thread.
@@ -93,7 +87,6 @@ class Scheduler {
   // Stops admission, lets active and queued jobs finish, joins the thread. Idempotent.
   void Shutdown();
 
-  SchedulerStats Stats() const;
   // Seconds until a job submitted now would start and finish, from the current load.
   std::pair<double, double> Estimate(const GenerationJob& job) const;
   const SchedulerOptions& options() const { return options_; }

@@ -104,32 +104,6 @@ std::vector<torch::Tensor> GuidedPredictions(ModelBundle& bundle,
   return result;
 }
 
-torch::Tensor MotionGenerator::GuidedPrediction(const torch::Tensor& x_t, int timestep,
-                                                const torch::Tensor& dynamic,
-                                                const torch::Tensor& shape,
-                                                const torch::Tensor& frame_mask,
-                                                const GuidanceScales& guidance) {
-  torch::NoGradGuard no_grad;
-  const std::vector<GuidanceRow> rows = GuidanceRows(guidance);
-  const int64_t B = x_t.size(0), R = static_cast<int64_t>(rows.size());
-  const torch::TensorOptions bools = torch::TensorOptions().dtype(torch::kBool).device(x_t.device());
-  std::vector<torch::Tensor> keep_d, keep_s;
-  for (const GuidanceRow& row : rows) {
-    keep_d.push_back(torch::full({B}, row.dynamic, bools));
-    keep_s.push_back(torch::full({B}, row.shape, bools));
-  }
-  StaeInput in;
-  in.x_t = x_t.repeat({R, 1, 1, 1});
-  in.t = torch::full({R * B}, timestep, torch::TensorOptions().dtype(torch::kInt64).device(x_t.device()));
-  in.frame_mask = frame_mask.repeat({R, 1});
-  in.dynamic = dynamic.repeat({R, 1});
-  in.shape = shape.repeat({R, 1});
-  in.keep_dynamic = torch::cat(keep_d);
-  in.keep_shape = torch::cat(keep_s);
-  torch::Tensor out = bundle_->stae->forward(in);  // [R * B, F, k + 2, 3]
-  return CombineGuidance(rows, out.view({R, B, out.size(1), out.size(2), 3}));
-}
-
 absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dynamic,
                                                         const torch::Tensor& shape,
                                                         const GenerateOptions& options) {
@@ -144,20 +118,24 @@ absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dyn
   const torch::Device device = bundle_->basis.device();
   const int64_t rows = bundle_->config.k + 2;
   at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(options.seed);
+  // Drawn [1, F, rows, 3] (the layout the server's scheduler draws too, so a seed gives the
+  // same motion in both).
   auto noise = [&] {
-    return torch::randn({1, options.frames, rows, 3}, generator, torch::kFloat32).to(device);
+    return torch::randn({1, options.frames, rows, 3}, generator, torch::kFloat32)[0].to(device);
   };
-  torch::Tensor mask = torch::ones({1, options.frames}, torch::TensorOptions().dtype(torch::kBool).device(device));
-  torch::Tensor z_d = dynamic.unsqueeze(0), z_s = shape.unsqueeze(0);
   SMD_ASSIGN_OR_RETURN(
       torch::Tensor x,
       SampleLoop(
           plan, noise(),
           [&](const at::Tensor& x_t, int t) -> absl::StatusOr<at::Tensor> {
-            return GuidedPrediction(x_t, t, z_d, z_s, mask, options.guidance);
+            return GuidedPredictions(*bundle_, {{x_t, t, dynamic, shape, options.guidance}})[0];
           },
           noise));
-  return FromRootVelocity(bundle_->normalizer.Denormalize(x[0]));
+  return DecodeSample(*bundle_, x);
+}
+
+torch::Tensor DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n) {
+  return FromRootVelocity(bundle.normalizer.Denormalize(x_n));
 }
 
 torch::Tensor WorldVertices(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {

@@ -77,18 +77,16 @@ class MotionGenerator {
   absl::StatusOr<torch::Tensor> Generate(const torch::Tensor& dynamic, const torch::Tensor& shape,
                                          const GenerateOptions& options);
 
-  // The guided x0 prediction of one denoising step for a batch of B motions: rows for the
-  // guidance terms are stacked into one forward. x_t [B, F, k + 2, 3] normalised.
-  torch::Tensor GuidedPrediction(const torch::Tensor& x_t, int timestep, const torch::Tensor& dynamic,
-                                 const torch::Tensor& shape, const torch::Tensor& frame_mask,
-                                 const GuidanceScales& guidance);
-
   const NoiseSchedule& schedule() const { return schedule_; }
 
  private:
   ModelBundle* bundle_;
   NoiseSchedule schedule_;
 };
+
+// The motion rows [..., F, k + 2, 3] (un-normalised, root translation as positions) of the
+// denoiser's normalised rows x_n: denormalised, root velocity integrated.
+torch::Tensor DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n);
 
 // World-space vertices [F, N, 3] of x0 [F, k + 2, 3]: V = R(root rotation) (U C) + root
 // translation, using the first `k_prime` coefficients (all if <= 0).

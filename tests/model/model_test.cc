@@ -161,12 +161,14 @@ ModelBundle TinyBundle() {
 TEST(MotionGenerator, GuidanceZeroIsUnconditionalAndOneZeroIsDynamicOnly) {
   torch::manual_seed(4);
   ModelBundle bundle = TinyBundle();
-  MotionGenerator gen(&bundle);
   torch::NoGradGuard no_grad;
   const StaeConfig& c = bundle.config;
   torch::Tensor x = torch::randn({2, 7, c.k + 2, 3});
   torch::Tensor z_d = torch::randn({2, c.latent}), z_s = torch::randn({2, c.shape_dim});
   torch::Tensor mask = torch::ones({2, 7}, torch::kBool);
+  auto guided = [&](GuidanceScales g) {
+    return torch::stack(GuidedPredictions(bundle, {{x[0], 37, z_d[0], z_s[0], g}, {x[1], 37, z_d[1], z_s[1], g}}));
+  };
   auto direct = [&](bool keep_d, bool keep_s) {
     StaeInput in;
     in.x_t = x;
@@ -178,11 +180,11 @@ TEST(MotionGenerator, GuidanceZeroIsUnconditionalAndOneZeroIsDynamicOnly) {
     in.keep_shape = torch::full({2}, keep_s, torch::kBool);
     return bundle.stae->forward(in);
   };
-  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {0, 0}), direct(false, false), 1e-5, 1e-6));
-  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {1, 0}), direct(true, false), 1e-5, 1e-6));
-  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {0, 1}), direct(false, true), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(guided({0, 0}), direct(false, false), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(guided({1, 0}), direct(true, false), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(guided({0, 1}), direct(false, true), 1e-5, 1e-6));
   torch::Tensor u = direct(false, false), d = direct(true, false), s = direct(false, true);
-  EXPECT_TRUE(torch::allclose(gen.GuidedPrediction(x, 37, z_d, z_s, mask, {0.85f, 0.7f}),
+  EXPECT_TRUE(torch::allclose(guided({0.85f, 0.7f}),
                               u + 0.85 * (d - u) + 0.7 * (s - u), 1e-4, 1e-5));
 }
 
@@ -191,7 +193,6 @@ TEST(GuidedPredictions, EachItemOfAMixedBatchEqualsItsPredictionAlone) {
   // and guidance in one forward.
   torch::manual_seed(9);
   ModelBundle bundle = TinyBundle();
-  MotionGenerator gen(&bundle);
   torch::NoGradGuard no_grad;
   const StaeConfig& c = bundle.config;
   std::vector<DenoiseItem> items;
@@ -205,9 +206,7 @@ TEST(GuidedPredictions, EachItemOfAMixedBatchEqualsItsPredictionAlone) {
   ASSERT_EQ(batched.size(), items.size());
   for (size_t i = 0; i < items.size(); ++i) {
     const DenoiseItem& it = items[i];
-    torch::Tensor alone = gen.GuidedPrediction(
-        it.x_t.unsqueeze(0), it.timestep, it.dynamic.unsqueeze(0), it.shape.unsqueeze(0),
-        torch::ones({1, it.x_t.size(0)}, torch::kBool), it.guidance)[0];
+    torch::Tensor alone = GuidedPredictions(bundle, {it})[0];
     EXPECT_EQ(batched[i].sizes(), alone.sizes());
     EXPECT_LT((batched[i] - alone).abs().max().item<float>(), 1e-4f) << "item " << i;
   }
