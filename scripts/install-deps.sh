@@ -14,6 +14,10 @@
 #   gtest/benchmark- tests and benchmarks
 #   cli11/json     - command-line parsing of the smd tool, JSON manifests
 #   grpc/protobuf  - smd-server and smd-client (gRPC 1.51, Protobuf 3.21, protoc plugin)
+#   cpp-httplib    - the server's /metrics HTTP endpoint (prometheus-cpp is not in Debian 12)
+#   openssl        - tests make throwaway TLS certificates
+#   prometheus     - a real Prometheus scrapes smd-server in the integration tests
+#   python3-grpcio - an independent gRPC client (Python stubs generated from the .proto)
 set -euo pipefail
 
 packages=(
@@ -25,6 +29,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev zlib1g-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
+  libcpp-httplib-dev openssl
+  prometheus python3-grpcio python3-protobuf
 )
 
 SUDO=""

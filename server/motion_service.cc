@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/model/motion_generator.h"
+#include "server/logging.h"
 #include "spdlog/spdlog.h"
 
 namespace smd::server {
@@ -31,6 +32,10 @@ std::string TensorBytes(const torch::Tensor& t) {
 template <typename T>
 class QueuedWriter : public grpc::ServerWriteReactor<T> {
  public:
+  // `on_close`, if given, sees the call's final status once (for metrics).
+  explicit QueuedWriter(std::function<void(const grpc::Status&)> on_close = nullptr)
+      : on_close_(std::move(on_close)) {}
+
   void Send(T message) {
     std::unique_lock<std::mutex> lock(mu_);
     if (closed_ || broken_) return;
@@ -43,6 +48,7 @@ class QueuedWriter : public grpc::ServerWriteReactor<T> {
     if (closed_) return;
     closed_ = true;
     status_ = status;
+    if (on_close_) on_close_(status);
     if (!writing_) {
       lock.unlock();
       this->Finish(status);
@@ -96,6 +102,7 @@ class QueuedWriter : public grpc::ServerWriteReactor<T> {
   bool writing_ = false, closed_ = false, broken_ = false;
   grpc::Status status_;
   std::function<void()> on_cancel_;
+  std::function<void(const grpc::Status&)> on_close_;
 };
 
 // The client's deadline on the scheduler's clock.
@@ -110,7 +117,7 @@ Clock::time_point SteadyDeadline(const grpc::CallbackServerContext& context) {
 
 // Splits a finished motion into MotionChunks and streams them, then Done.
 void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const GenerationJob& job,
-                  const torch::Tensor& x0_cpu, Clock::time_point received,
+                  const torch::Tensor& x0_cpu, Clock::time_point received, ServerMetrics* metrics,
                   QueuedWriter<v1::GenerateMotionResponse>* writer) {
   torch::NoGradGuard no_grad;
   const int k = bundle.config.k;
@@ -141,6 +148,9 @@ void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const Generat
       chunk->set_vertices(TensorBytes(vertices.slice(0, first, first + count)));
     }
     if (spec.want_joints) chunk->set_joints(TensorBytes(joints.slice(0, first, first + count)));
+    if (first == 0 && metrics != nullptr) {
+      metrics->time_to_first_chunk.Observe(std::chrono::duration<double>(Clock::now() - received).count());
+    }
     writer->Send(std::move(response));
   }
   const Clock::time_point now = Clock::now();
@@ -152,6 +162,7 @@ void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const Generat
   done->set_steps(job.sampler.steps);
   done->set_seed(job.seed);
   done->set_frames(F);
+  if (metrics != nullptr) metrics->generated_frames.Increment(F);
   writer->Send(std::move(response));
   writer->Close(grpc::Status::OK);
 }
@@ -189,14 +200,23 @@ void TaskThread::Post(std::function<void()> task) {
   cv_.notify_one();
 }
 
-MotionService::MotionService(ModelBundle* bundle, Scheduler* scheduler, ServerLimits limits,
-                             std::string model_name)
-    : bundle_(bundle), scheduler_(scheduler), limits_(limits), model_name_(std::move(model_name)) {}
+MotionService::MotionService(ModelBundle* bundle, Scheduler* scheduler, ServiceOptions options)
+    : bundle_(bundle), scheduler_(scheduler), options_(std::move(options)) {}
 
 grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMotion(
     grpc::CallbackServerContext* context, const v1::GenerateMotionRequest* request) {
   const Clock::time_point received = Clock::now();
-  auto* writer = new QueuedWriter<v1::GenerateMotionResponse>();
+  ServerMetrics* metrics = options_.metrics;
+  auto* writer = new QueuedWriter<v1::GenerateMotionResponse>([metrics, received](const grpc::Status& status) {
+    if (metrics == nullptr) return;
+    metrics->requests.WithLabel(absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code())))
+        .Increment();
+    metrics->request_duration.Observe(std::chrono::duration<double>(Clock::now() - received).count());
+  });
+  if (grpc::Status auth = options_.auth.Check(*context); !auth.ok()) {
+    writer->Close(auth);
+    return writer;
+  }
   if (!accepting_) {
     writer->Close(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
     return writer;
@@ -263,16 +283,17 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
   job->on_done = [this, writer, spec, weak_job, received](absl::StatusOr<torch::Tensor> x0) {
     std::shared_ptr<GenerationJob> job = weak_job.lock();
     if (!x0.ok() || job == nullptr) {
-      spdlog::info("[{}] ended: {}", spec->request_id, x0.status().ToString());
+      RequestLog(spdlog::level::info, spec->request_id, "ended: {}", x0.status().ToString());
       writer->Close(ToGrpc(x0.status()));
       return;
     }
     output_.Post([this, writer, spec, job, received, x0 = *std::move(x0)] {
       try {
-        StreamMotion(*bundle_, *spec, *job, x0, received, writer);
-        spdlog::info("[{}] done: {} frames, {} steps", spec->request_id, x0.size(0), job->sampler.steps);
+        StreamMotion(*bundle_, *spec, *job, x0, received, options_.metrics, writer);
+        RequestLog(spdlog::level::info, spec->request_id, "done: {} frames, {} steps", x0.size(0),
+                   job->sampler.steps);
       } catch (const std::exception& e) {
-        spdlog::error("[{}] decoding failed: {}", spec->request_id, e.what());
+        RequestLog(spdlog::level::err, spec->request_id, "decoding failed: {}", e.what());
         writer->Close(grpc::Status(grpc::StatusCode::INTERNAL, e.what()));
       }
     });
@@ -305,15 +326,20 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
     writer->Close(ToGrpc(position.status()));
     return writer;
   }
-  spdlog::info("[{}] accepted: {} frames, {}-{}, queue position {}", spec->request_id, job->frames,
-               SamplerKindName(job->sampler.kind), job->sampler.steps, *position);
+  RequestLog(spdlog::level::info, spec->request_id, "accepted: {} frames, {}-{}, queue position {}",
+             job->frames, SamplerKindName(job->sampler.kind), job->sampler.steps, *position);
   return writer;
 }
 
 grpc::ServerUnaryReactor* MotionService::GetModelInfo(grpc::CallbackServerContext* context,
                                                       const v1::GetModelInfoRequest*,
                                                       v1::ModelInfo* reply) {
-  reply->set_model(model_name_);
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (grpc::Status auth = options_.auth.Check(*context); !auth.ok()) {
+    reactor->Finish(auth);
+    return reactor;
+  }
+  reply->set_model(options_.model_name);
   reply->set_body_model_id(bundle_->body.body_model_id);
   reply->set_topology_hash(absl::StrCat(absl::Hex(bundle_->body.topology_hash, absl::kZeroPad16)));
   reply->set_k(bundle_->config.k);
@@ -332,14 +358,17 @@ grpc::ServerUnaryReactor* MotionService::GetModelInfo(grpc::CallbackServerContex
   reply->set_max_queue(scheduler_->options().max_queue);
   reply->set_max_batch_rows(scheduler_->options().max_rows);
   reply->set_max_message_bytes(limits_.max_chunk_bytes);
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }
 
 grpc::ServerWriteReactor<v1::SpectralBasisChunk>* MotionService::GetSpectralBasis(
-    grpc::CallbackServerContext*, const v1::GetSpectralBasisRequest* request) {
+    grpc::CallbackServerContext* context, const v1::GetSpectralBasisRequest* request) {
   auto* writer = new QueuedWriter<v1::SpectralBasisChunk>();
+  if (grpc::Status auth = options_.auth.Check(*context); !auth.ok()) {
+    writer->Close(auth);
+    return writer;
+  }
   const int k = bundle_->config.k;
   const int kp = request->coefficient_count() == 0 ? k : request->coefficient_count();
   if (kp < 1 || kp > k) {
@@ -365,13 +394,17 @@ grpc::ServerWriteReactor<v1::SpectralBasisChunk>* MotionService::GetSpectralBasi
 
 grpc::ServerUnaryReactor* MotionService::GetBody(grpc::CallbackServerContext* context,
                                                  const v1::GetBodyRequest*, v1::Body* reply) {
+  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
+  if (grpc::Status auth = options_.auth.Check(*context); !auth.ok()) {
+    reactor->Finish(auth);
+    return reactor;
+  }
   const BundleBody& body = bundle_->body;
   reply->set_num_vertices(body.num_vertices());
   reply->set_vertices(TensorBytes(body.template_vertices.to(torch::kCPU).to(torch::kFloat32)));
   reply->set_faces(TensorBytes(body.faces.to(torch::kCPU).to(torch::kInt32)));
   for (const std::string& j : body.joint_names) reply->add_joint_names(j);
   for (int p : body.parents) reply->add_parents(p);
-  grpc::ServerUnaryReactor* reactor = context->DefaultReactor();
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

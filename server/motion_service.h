@@ -17,9 +17,11 @@
 #include <grpcpp/grpcpp.h>
 
 #include "core/model/model_bundle.h"
+#include "server/auth.h"
 #include "server/embedding_cache.h"
 #include "server/request_validation.h"
 #include "server/scheduler.h"
+#include "server/server_metrics.h"
 #include "smd/v1/smd.grpc.pb.h"
 
 namespace smd::server {
@@ -39,11 +41,17 @@ class TaskThread {
   std::thread thread_;
 };
 
+struct ServiceOptions {
+  ServerLimits limits;
+  std::string model_name;          // reported by GetModelInfo
+  TokenAuth auth;                  // no token: every call is allowed
+  ServerMetrics* metrics = nullptr;  // may be null
+};
+
 class MotionService final : public v1::MotionService::CallbackService {
  public:
-  // `bundle` and `scheduler` must outlive the service.
-  MotionService(ModelBundle* bundle, Scheduler* scheduler, ServerLimits limits,
-                std::string model_name);
+  // `bundle` and `scheduler` (and options.metrics) must outlive the service.
+  MotionService(ModelBundle* bundle, Scheduler* scheduler, ServiceOptions options);
 
   // While draining, new GenerateMotion calls get UNAVAILABLE.
   void StopAccepting() { accepting_ = false; }
@@ -61,8 +69,8 @@ class MotionService final : public v1::MotionService::CallbackService {
  private:
   ModelBundle* bundle_;
   Scheduler* scheduler_;
-  ServerLimits limits_;
-  std::string model_name_;
+  ServiceOptions options_;
+  const ServerLimits& limits_ = options_.limits;
   std::atomic<bool> accepting_{true};
   std::mutex embed_mu_;  // the condition encoders and the cache, one request at a time
   EmbeddingCache shapes_{256}, conditions_{1024};  // guarded by embed_mu_

@@ -70,6 +70,11 @@ std::pair<double, double> Scheduler::Estimate(const GenerationJob& job) const {
   return {ahead, ahead + step * job.sampler.steps};
 }
 
+SchedulerLoad Scheduler::Load() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return {active_, static_cast<int>(queue_.size()), StepsLeftLocked()};
+}
+
 absl::StatusOr<Scheduler::Slot> Scheduler::MakeSlot(std::shared_ptr<GenerationJob> job) const {
   absl::StatusOr<SamplingPlan> plan = SamplingPlan::Create(schedule_, job->sampler);
   if (!plan.ok()) return plan.status();
@@ -96,6 +101,10 @@ void Scheduler::AdmitLocked() {
       continue;
     }
     job->started = Clock::now();
+    if (options_.metrics != nullptr) {
+      options_.metrics->queue_duration.Observe(
+          std::chrono::duration<double>(job->started - job->submitted).count());
+    }
     rows += slot->rows;
     active_steps_left_ += slot->plan.num_steps();
     slots_.push_back(*std::move(slot));
@@ -114,7 +123,7 @@ void Scheduler::Retire(size_t i, absl::StatusOr<torch::Tensor> result) {
   slot.job->on_done(std::move(result));
 }
 
-void Scheduler::StepAll() {
+bool Scheduler::StepAll() {
   torch::NoGradGuard no_grad;
   // Retire cancelled and expired requests before spending a forward on them.
   const Clock::time_point now = Clock::now();
@@ -127,12 +136,18 @@ void Scheduler::StepAll() {
                     "deadline passed at step ", slots_[i].step, " of ", slots_[i].plan.num_steps())));
     }
   }
-  if (slots_.empty()) return;
+  if (slots_.empty()) return false;
 
   std::vector<DenoiseItem> items;
   items.reserve(slots_.size());
+  int rows = 0;
   for (const Slot& s : slots_) {
     items.push_back({s.x, s.plan.timestep(s.step), s.job->dynamic, s.job->shape, s.job->guidance});
+    rows += s.rows;
+  }
+  if (options_.metrics != nullptr) {
+    options_.metrics->batch_rows.Observe(rows);
+    options_.metrics->denoise_steps.Increment(static_cast<double>(slots_.size()));
   }
   std::vector<torch::Tensor> x0_hat;
   try {
@@ -141,7 +156,7 @@ void Scheduler::StepAll() {
     // A failed forward fails this step's requests, never the server.
     spdlog::error("denoising step failed for {} requests: {}", slots_.size(), e.what());
     while (!slots_.empty()) Retire(slots_.size() - 1, absl::InternalError(e.what()));
-    return;
+    return false;
   }
   for (size_t i = 0; i < slots_.size(); ++i) {
     Slot& s = slots_[i];
@@ -168,6 +183,7 @@ void Scheduler::StepAll() {
     torch::Tensor x0 = DecodeSample(*bundle_, s.x).to(torch::kCPU);
     Retire(i, std::move(x0));
   }
+  return true;
 }
 
 void Scheduler::Loop() {
@@ -179,8 +195,9 @@ void Scheduler::Loop() {
       AdmitLocked();
     }
     const Clock::time_point start = Clock::now();
-    StepAll();
+    if (!StepAll()) continue;
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    if (options_.metrics != nullptr) options_.metrics->step_duration.Observe(seconds);
     std::lock_guard<std::mutex> lock(mu_);
     mean_step_seconds_ = mean_step_seconds_ == 0 ? seconds : 0.9 * mean_step_seconds_ + 0.1 * seconds;
   }

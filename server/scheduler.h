@@ -34,6 +34,7 @@
 #include "core/diffusion/guidance.h"
 #include "core/diffusion/sampler.h"
 #include "core/model/model_bundle.h"
+#include "server/server_metrics.h"
 
 namespace smd::server {
 
@@ -69,6 +70,12 @@ struct GenerationJob {
 struct SchedulerOptions {
   int max_rows = 48;   // STAE rows per forward (requests x their guidance rows)
   int max_queue = 64;  // waiting requests; Submit refuses beyond this
+  ServerMetrics* metrics = nullptr;  // step duration, batch rows, steps done; may be null
+};
+
+struct SchedulerLoad {
+  int active = 0, queued = 0;
+  int64_t pending_steps = 0;  // request-steps left over active and queued jobs
 };
 
 class Scheduler {
@@ -89,6 +96,7 @@ class Scheduler {
 
   // Seconds until a job submitted now would start and finish, from the current load.
   std::pair<double, double> Estimate(const GenerationJob& job) const;
+  SchedulerLoad Load() const;
   const SchedulerOptions& options() const { return options_; }
 
  private:
@@ -104,8 +112,9 @@ class Scheduler {
   void Loop();
   // Under mu_: moves queued jobs into slots while their rows fit.
   void AdmitLocked();
-  // One batched denoising step over every slot; retires finished slots.
-  void StepAll();
+  // One batched denoising step over every slot; retires finished slots. False when no
+  // forward ran (every slot was cancelled or expired, or the forward failed).
+  bool StepAll();
   void Retire(size_t slot_index, absl::StatusOr<torch::Tensor> result);
   absl::StatusOr<Slot> MakeSlot(std::shared_ptr<GenerationJob> job) const;
   int64_t StepsLeftLocked() const;

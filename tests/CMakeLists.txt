@@ -15,7 +15,7 @@ foreach(layer_dir ${SMD_TEST_LAYERS})
   target_link_libraries(smd_${layer}_tests PRIVATE smd_core GTest::gtest GTest::gtest_main GTest::gmock)
   if(layer STREQUAL "server")
     # Integration tests: a real smd-server process, called through the generated stubs.
-    target_link_libraries(smd_${layer}_tests PRIVATE smd_server_lib)
+    target_link_libraries(smd_${layer}_tests PRIVATE smd_server_lib PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
     target_compile_definitions(smd_${layer}_tests PRIVATE SMD_SERVER_BINARY="$<TARGET_FILE:smd-server>")
     add_dependencies(smd_${layer}_tests smd-server)
   endif()

@@ -1,7 +1,7 @@
 // A real smd-server process for integration tests: started on a free loopback port with
 // the given flags, stopped with SIGTERM (or killed) at the end.
 //
-//   ServerProcess server({"--model", path});
+//   ServerProcess server({"--model", path});          // gRPC and /metrics on free ports
 //   ASSERT_TRUE(server.Start()) << server.error();
 //   auto stub = smd::v1::MotionService::NewStub(server.Channel());
 //   EXPECT_EQ(server.Terminate(), 0);  // SIGTERM, then the exit status
@@ -21,11 +21,55 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "grpc/health/v1/health.grpc.pb.h"
+
 namespace smd::testing {
+
+// The standard health check of the server behind `channel` (the whole server), or
+// UNKNOWN when the call fails.
+inline grpc::health::v1::HealthCheckResponse::ServingStatus HealthOf(const std::shared_ptr<grpc::Channel>& channel) {
+  auto stub = grpc::health::v1::Health::NewStub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  grpc::health::v1::HealthCheckResponse response;
+  if (!stub->Check(&context, {}, &response).ok()) return grpc::health::v1::HealthCheckResponse::UNKNOWN;
+  return response.status();
+}
+
+// fork + exec of `args` with `environment` ("NAME=value") added; stdout to `stdout_fd` (-1:
+// inherited; the child's copy of it is closed in the parent), stderr to `stderr_path`
+// (empty: inherited). The child dies with the test process, however that ends (a shared
+// server is never destroyed; a crashed or killed test must not leave it running).
+inline pid_t Spawn(std::vector<std::string> args, std::vector<std::string> environment, int stdout_fd,
+                   const std::string& stderr_path) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (stdout_fd >= 0) {
+      dup2(stdout_fd, STDOUT_FILENO);
+      close(stdout_fd);
+    }
+    if (!stderr_path.empty()) {
+      FILE* log = std::fopen(stderr_path.c_str(), "w");
+      if (log != nullptr) dup2(fileno(log), STDERR_FILENO);
+    }
+    for (std::string& e : environment) putenv(e.data());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
 
 class ServerProcess {
  public:
-  explicit ServerProcess(std::vector<std::string> flags) : flags_(std::move(flags)) {}
+  // `environment`: "NAME=value" entries added to the server's environment; `stderr_path`:
+  // where its log goes (empty: the test's stderr).
+  explicit ServerProcess(std::vector<std::string> flags, std::vector<std::string> environment = {},
+                         std::string stderr_path = "")
+      : flags_(std::move(flags)), environment_(std::move(environment)), stderr_path_(std::move(stderr_path)) {}
   ~ServerProcess() {
     if (pid_ > 0) {
       kill(pid_, SIGKILL);
@@ -38,28 +82,17 @@ class ServerProcess {
   bool Start() {
     int pipe_fds[2];
     if (pipe(pipe_fds) != 0) return Fail("pipe failed");
-    pid_ = fork();
+    std::vector<std::string> args = {SMD_SERVER_BINARY, "--address", "127.0.0.1:0",
+                                     "--metrics_address", "127.0.0.1:0"};
+    args.insert(args.end(), flags_.begin(), flags_.end());
+    pid_ = Spawn(args, environment_, pipe_fds[1], stderr_path_);
     if (pid_ < 0) return Fail("fork failed");
-    if (pid_ == 0) {
-      // The server dies with the test process, however that ends (a shared server is
-      // never destroyed; a crashed or killed test must not leave it running).
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      dup2(pipe_fds[1], STDOUT_FILENO);
-      close(pipe_fds[0]);
-      close(pipe_fds[1]);
-      std::vector<std::string> args = {SMD_SERVER_BINARY, "--address", "127.0.0.1:0"};
-      args.insert(args.end(), flags_.begin(), flags_.end());
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
     close(pipe_fds[1]);
     out_ = fdopen(pipe_fds[0], "r");
     char line[512];
     while (fgets(line, sizeof line, out_) != nullptr) {
       int port = 0;
+      if (std::sscanf(line, "smd-server metrics on %*s port %d", &port) == 1) metrics_port_ = port;
       if (std::sscanf(line, "smd-server listening on %*s port %d", &port) == 1) {
         port_ = port;
         return true;
@@ -72,10 +105,12 @@ class ServerProcess {
   }
 
   std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
-  std::shared_ptr<grpc::Channel> Channel() const {
+  int metrics_port() const { return metrics_port_; }  // 0 if the server exports none
+  std::shared_ptr<grpc::Channel> Channel(
+      std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials()) const {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(64 << 20);
-    return grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args);
+    return grpc::CreateCustomChannel(address(), credentials, args);
   }
 
   // SIGTERM and the exit status (-1 if it had to be killed after `timeout`).
@@ -102,10 +137,11 @@ class ServerProcess {
     return false;
   }
 
-  std::vector<std::string> flags_;
+  std::vector<std::string> flags_, environment_;
+  std::string stderr_path_;
   pid_t pid_ = -1;
   FILE* out_ = nullptr;
-  int port_ = 0;
+  int port_ = 0, metrics_port_ = 0;
   std::string error_;
 };
 

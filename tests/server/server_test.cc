@@ -12,7 +12,6 @@
 #include <thread>
 #include <vector>
 
-#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -21,16 +20,16 @@
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "smd/v1/smd.grpc.pb.h"
+#include "tests/server/motion_call.h"
 #include "tests/server/server_process.h"
 
 namespace smd {
 namespace {
 
-// The bundled default model, or $SMD_TEST_MODEL (any bundle of the procedural body).
-std::string BundledModel() {
-  const char* model = std::getenv("SMD_TEST_MODEL");
-  return model != nullptr ? model : std::string(SMD_SOURCE_DIR) + "/models/smd-default.smdmodel";
-}
+using testing::Append;
+using testing::BundledModel;
+using testing::Call;
+using testing::Result;
 
 // One server and the model for the whole binary: loading takes a second, and the tests
 // below do not change server state except where they start their own.
@@ -55,68 +54,7 @@ Shared* Get() {
 }
 
 v1::GenerateMotionRequest WalkRequest(const Shared& s, uint64_t seed, int frames = 24) {
-  v1::GenerateMotionRequest r;
-  r.mutable_body()->set_vertices(s.body_vertices);
-  r.set_text("a person walks forward");
-  r.set_frames(frames);
-  r.set_sampler(v1::SAMPLER_DDIM);
-  r.set_steps(10);
-  r.set_seed(seed);
-  r.mutable_outputs()->set_coefficients(true);
-  r.mutable_outputs()->set_vertices(true);
-  r.mutable_outputs()->set_joints(true);
-  return r;
-}
-
-struct Result {
-  grpc::Status status;
-  std::vector<v1::GenerateMotionResponse> responses;
-  int accepted = 0, progress = 0, done = 0;
-  std::vector<float> root_rotation, root_translation, coefficients, vertices, joints;
-  int frames = 0;
-};
-
-void Append(const std::string& bytes, std::vector<float>* out) {
-  const size_t n = bytes.size() / sizeof(float);
-  const size_t at = out->size();
-  out->resize(at + n);
-  std::memcpy(out->data() + at, bytes.data(), n * sizeof(float));
-}
-
-Result Call(v1::MotionService::Stub& stub, const v1::GenerateMotionRequest& request,
-            std::chrono::milliseconds deadline = std::chrono::milliseconds(0)) {
-  grpc::ClientContext context;
-  if (deadline.count() > 0) context.set_deadline(std::chrono::system_clock::now() + deadline);
-  Result r;
-  std::unique_ptr<grpc::ClientReader<v1::GenerateMotionResponse>> reader = stub.GenerateMotion(&context, request);
-  v1::GenerateMotionResponse response;
-  int expected_first = 0;
-  while (reader->Read(&response)) {
-    switch (response.event_case()) {
-      case v1::GenerateMotionResponse::kAccepted:
-        ++r.accepted;
-        EXPECT_EQ(r.progress, 0) << "Accepted must come first";
-        break;
-      case v1::GenerateMotionResponse::kProgress: ++r.progress; break;
-      case v1::GenerateMotionResponse::kChunk: {
-        const v1::MotionChunk& c = response.chunk();
-        EXPECT_EQ(c.first_frame(), expected_first) << "chunks arrive in frame order";
-        expected_first += c.frame_count();
-        Append(c.root_rotation(), &r.root_rotation);
-        Append(c.root_translation(), &r.root_translation);
-        Append(c.coefficients(), &r.coefficients);
-        Append(c.vertices(), &r.vertices);
-        Append(c.joints(), &r.joints);
-        break;
-      }
-      case v1::GenerateMotionResponse::kDone: ++r.done; break;
-      default: ADD_FAILURE() << "empty response";
-    }
-    r.responses.push_back(response);
-  }
-  r.frames = expected_first;
-  r.status = reader->Finish();
-  return r;
+  return testing::WalkRequest(s.body_vertices, seed, frames);
 }
 
 float MaxDifference(const std::vector<float>& a, const std::vector<float>& b) {
@@ -334,34 +272,7 @@ TEST(Server, OverloadIsResourceExhaustedAndHealthStaysServing) {
     }
   }
   EXPECT_GT(exhausted, 0);
-  grpc::ClientContext health_context;
-  auto channel = s->server.Channel();
-  grpc::GenericStub generic(channel);
-  // The standard health service answers SERVING (checked through its serialized reply).
-  grpc::Slice empty_message("");  // HealthCheckRequest{service: ""}: the whole server
-  grpc::ByteBuffer request(&empty_message, 1), reply;
-  grpc::Status health = grpc::Status::OK;
-  {
-    grpc::ClientContext ctx;
-    std::mutex mu;
-    std::condition_variable cv;
-    bool finished = false;
-    generic.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &reply,
-                      [&](grpc::Status st) {
-                        std::lock_guard<std::mutex> lock(mu);
-                        health = st;
-                        finished = true;
-                        cv.notify_one();
-                      });
-    std::unique_lock<std::mutex> lock(mu);
-    cv.wait(lock, [&] { return finished; });
-  }
-  ASSERT_TRUE(health.ok()) << health.error_message();
-  std::vector<grpc::Slice> slices;
-  ASSERT_TRUE(reply.Dump(&slices).ok());
-  std::string bytes;
-  for (const grpc::Slice& sl : slices) bytes.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
-  EXPECT_EQ(bytes, std::string("\x08\x01", 2));  // HealthCheckResponse{status: SERVING}
+  EXPECT_EQ(testing::HealthOf(s->server.Channel()), grpc::health::v1::HealthCheckResponse::SERVING);
   for (auto& c : contexts) c->TryCancel();
   for (auto& r : readers) {
     if (r == nullptr) continue;
