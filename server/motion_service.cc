@@ -235,7 +235,9 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
     // Embeddings are computed once per distinct body and condition (EmbeddingCache).
     std::lock_guard<std::mutex> lock(embed_mu_);
     MotionGenerator generator(bundle_);
-    const std::string shape_key = EmbeddingCache::Key("body", request->body().vertices());
+    const std::string shape_key =
+        request->body().has_shape() ? EmbeddingCache::Key("shape", request->body().shape().SerializeAsString())
+                                    : EmbeddingCache::Key("body", request->body().vertices());
     const std::string dynamic_key = spec->text.empty() ? EmbeddingCache::Key("action", spec->action)
                                                        : EmbeddingCache::Key("text", spec->text);
     auto cached = [](EmbeddingCache& cache, const std::string& key,
@@ -347,6 +349,14 @@ grpc::ServerUnaryReactor* MotionService::GetModelInfo(grpc::CallbackServerContex
   reply->set_max_frames(bundle_->config.max_frames);
   reply->set_num_vertices(bundle_->body.num_vertices());
   reply->set_num_joints(static_cast<int>(bundle_->body.parents.size()));
+  reply->set_num_shape_components(bundle_->body.num_shape_components());
+  for (const ShapeComponent& c : bundle_->body.shape_components) {
+    v1::ShapeComponent* out = reply->add_shape_components();
+    out->set_name(c.name);
+    out->set_description(c.description);
+    out->set_min(c.min_value);
+    out->set_max(c.max_value);
+  }
   for (const std::string& a : bundle_->action_names) reply->add_actions(a);
   for (const std::string& j : bundle_->body.joint_names) reply->add_joint_names(j);
   reply->set_diffusion_steps(bundle_->diffusion_steps);

@@ -17,12 +17,12 @@ absl::StatusOr<Vertices> ReadTargetVertices(const v1::TargetBody& body, const Mo
                                             const ServerLimits& limits) {
   const int n = bundle.body.num_vertices();
   if (body.body_case() == v1::TargetBody::kShape) {
-    return Invalid("body.shape",
-                   "shape parameters are not accepted by this server yet; send body.vertices "
-                   "(GetBody returns the model body's default vertices)");
+    // The body model's T-pose for these parameters (a T-pose is well inside the limits).
+    return bundle.body.ShapedVertices({body.shape().values().begin(), body.shape().values().end()},
+                                      "body.shape.values");
   }
   if (body.body_case() != v1::TargetBody::kVertices) {
-    return Invalid("body", "is missing: set body.vertices (N x 3 float32, little-endian)");
+    return Invalid("body", "is missing: set body.vertices (N x 3 float32, little-endian) or body.shape");
   }
   const std::string& bytes = body.vertices();
   const size_t expected = static_cast<size_t>(n) * 3 * sizeof(float);

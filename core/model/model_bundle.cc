@@ -1,5 +1,8 @@
 #include "core/model/model_bundle.h"
 
+#include <cmath>
+#include <cstring>
+
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
@@ -64,7 +67,43 @@ BundleBody BundleBody::FromBodyModel(const BodyModel& body) {
   const FootVertexSets feet = FootVertices(body);
   b.left_foot = feet.left;
   b.right_foot = feet.right;
+  // shapedirs is column-major [N * 3, S]: column s is component s's [N, 3] offsets.
+  const Eigen::MatrixXf& dirs = body.shapedirs;
+  b.shape_directions = torch::from_blob(const_cast<float*>(dirs.data()),
+                                        {dirs.cols(), body.num_vertices(), 3}, torch::kFloat32)
+                           .clone();
+  b.shape_components = body.shape_components;
   return b;
+}
+
+absl::StatusOr<Vertices> BundleBody::ShapedVertices(const std::vector<float>& parameters,
+                                                    const std::string& field) const {
+  const int S = num_shape_components();
+  if (S == 0 || !shape_directions.defined()) {
+    return absl::InvalidArgumentError(
+        field + ": this model's bundle carries no shape space; send vertices instead");
+  }
+  if (static_cast<int>(parameters.size()) > S) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": has ", parameters.size(),
+                                                   " values; the body model has ", S, " shape components"));
+  }
+  for (size_t s = 0; s < parameters.size(); ++s) {
+    const ShapeComponent& c = shape_components[s];
+    if (!std::isfinite(parameters[s]) || parameters[s] < c.min_value || parameters[s] > c.max_value) {
+      return absl::InvalidArgumentError(absl::StrFormat("%s[%d]: %g is outside the range of %s, [%g, %g]", field, s,
+                                                        parameters[s], c.name, c.min_value, c.max_value));
+    }
+  }
+  torch::Tensor v = template_vertices.to(torch::kCPU).to(torch::kFloat32).clone();
+  if (!parameters.empty()) {
+    torch::Tensor betas = torch::zeros({S}, torch::kFloat32);
+    for (size_t s = 0; s < parameters.size(); ++s) betas[static_cast<int64_t>(s)] = parameters[s];
+    v += torch::tensordot(betas, shape_directions.to(torch::kCPU), {0}, {0});
+  }
+  v = v.contiguous();
+  Vertices out(v.size(0), 3);
+  std::memcpy(out.data(), v.data_ptr<float>(), sizeof(float) * v.numel());
+  return out;
 }
 
 Mesh BundleBody::TemplateMesh() const {
@@ -135,6 +174,12 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   meta["joint_names"] = b.body.joint_names;
   meta["left_foot"] = b.body.left_foot;
   meta["right_foot"] = b.body.right_foot;
+  nlohmann::json components = nlohmann::json::array();
+  for (const ShapeComponent& c : b.body.shape_components) {
+    components.push_back({{"name", c.name}, {"description", c.description}, {"min", c.min_value},
+                          {"max", c.max_value}});
+  }
+  meta["shape_components"] = components;
   meta["training"] = b.training.empty() ? nlohmann::json::object() : nlohmann::json::parse(b.training);
   WriteString(archive, "meta", meta.dump(2));
   WriteModule(archive, "stae", b.stae);
@@ -145,6 +190,9 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   archive.write("template_vertices", b.body.template_vertices.to(torch::kCPU));
   archive.write("faces", b.body.faces.to(torch::kCPU));
   archive.write("joint_regressor", b.body.joint_regressor.to(torch::kCPU));
+  if (b.body.shape_directions.defined()) {
+    archive.write("shape_directions", b.body.shape_directions.to(torch::kCPU));
+  }
   if (b.external_text != nullptr) {
     const std::string& bytes = b.external_text->bytes();
     archive.write("external_text_encoder",
@@ -184,6 +232,10 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
   b.body.left_foot = meta.value("left_foot", std::vector<int>{});
   b.body.right_foot = meta.value("right_foot", std::vector<int>{});
   if (meta.contains("training")) b.training = meta["training"].dump(2);
+  for (const nlohmann::json& c : meta.value("shape_components", nlohmann::json::array())) {
+    b.body.shape_components.push_back({c.value("name", ""), c.value("description", ""),
+                                       c.value("min", -2.0f), c.value("max", 2.0f)});
+  }
 
   b.stae = Stae(b.config);
   b.dynamic = DynamicEncoder(b.config, b.vocabulary.size());
@@ -207,6 +259,17 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                                  b.body.joint_regressor.size(0) ==
                                      static_cast<int64_t>(b.body.parents.size()),
                              path, "the joint regressor does not match the skeleton and mesh"));
+  if (!b.body.shape_components.empty()) {
+    torch::Tensor directions;
+    SMD_RETURN_IF_ERROR(Expect(archive.try_read("shape_directions", directions), path,
+                               "shape components are listed but their directions are missing"));
+    SMD_RETURN_IF_ERROR(Expect(directions.dim() == 3 &&
+                                   directions.size(0) == b.body.num_shape_components() &&
+                                   directions.size(1) == N && directions.size(2) == 3,
+                               path, absl::StrCat("the shape directions are not [",
+                                                  b.body.num_shape_components(), ", ", N, ", 3]")));
+    b.body.shape_directions = directions.to(torch::kCPU).to(torch::kFloat32);
+  }
   for (const std::vector<int>* foot : {&b.body.left_foot, &b.body.right_foot}) {
     for (int v : *foot) {
       SMD_RETURN_IF_ERROR(Expect(v >= 0 && v < N, path, "a foot vertex index is out of range"));

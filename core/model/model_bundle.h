@@ -56,10 +56,22 @@ struct BundleBody {
   std::vector<int> parents;         // [J]
   std::vector<std::string> joint_names;
   std::vector<int> left_foot, right_foot;  // sole vertices (core/motion/foot_contact.h)
+  // The body model's shape space, so that a body can be named by its shape parameters:
+  // [S, N, 3] float32 offsets per unit of each coefficient, and what each one means.
+  // Undefined / empty in bundles written before it was stored.
+  torch::Tensor shape_directions;
+  std::vector<ShapeComponent> shape_components;
   int num_vertices() const { return static_cast<int>(template_vertices.size(0)); }
+  int num_shape_components() const { return static_cast<int>(shape_components.size()); }
 
   static BundleBody FromBodyModel(const BodyModel& body);
   Mesh TemplateMesh() const;
+  // The T-pose vertices [N, 3] (CPU) of the body with these shape parameters (missing ones
+  // are 0). INVALID_ARGUMENT naming `field` when there are more values than components, a
+  // value is not finite or lies outside its component's range, or the bundle has no shape
+  // space.
+  absl::StatusOr<Vertices> ShapedVertices(const std::vector<float>& parameters,
+                                          const std::string& field) const;
 };
 
 struct ShapeModel {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "absl/status/status.h"
@@ -26,10 +27,14 @@ class MetricsLog {
   MetricsLog(MetricsLog&& other) noexcept;
   ~MetricsLog();
   void Write(const std::string& json_line);
+  // The last value of a numeric field among the lines kept at Open (0 if none): what a
+  // run resumed at its end reports as its final losses without training again.
+  double KeptValue(const std::string& key) const;
 
  private:
   MetricsLog() = default;
   std::FILE* file_ = nullptr;
+  std::map<std::string, double> kept_values_;
 };
 
 }  // namespace smd

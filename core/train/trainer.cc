@@ -317,6 +317,8 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
     spdlog::info("resuming {} at step {}", checkpoint, step);
   }
   SMD_ASSIGN_OR_RETURN(MetricsLog log, MetricsLog::Open(c.out + "/" + kMetricsFileName, step));
+  report.final_loss = log.KeptValue("mean_loss");  // replaced by the steps still to run
+  report.validation_loss = log.KeptValue("val_loss");
 
   ProgressBar bar({.total = c.steps, .unit = "steps", .label = "train", .enabled = show_progress,
                    .start = step});

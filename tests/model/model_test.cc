@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -278,6 +279,45 @@ TEST(ModelBundle, SavesAndLoadsExactly) {
   EXPECT_TRUE(torch::equal(bundle.stae->forward(in), loaded->stae->forward(in)));
   torch::Tensor c = torch::randn({2, bundle.config.k, 3});
   EXPECT_TRUE(torch::equal(bundle.shape.Embed(c), loaded->shape.Embed(c)));
+}
+
+TEST(ModelBundle, CarriesTheShapeSpaceOfItsBodyModel) {
+  const BodyModel& body = testing::SharedProceduralBody(2000);
+  ModelBundle bundle = TinyBundle();
+  const std::string path = TempPath("shaped.smdmodel");
+  ASSERT_TRUE(SaveModelBundle(bundle, path).ok());
+  absl::StatusOr<ModelBundle> loaded = LoadModelBundle(path, torch::kCPU);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  ASSERT_EQ(loaded->body.num_shape_components(), body.num_shape_components());
+  EXPECT_EQ(loaded->body.shape_components[0].name, body.shape_components[0].name);
+
+  // Zero parameters: the template; others: the body model's own shaping.
+  absl::StatusOr<Vertices> zero = loaded->body.ShapedVertices({}, "shape");
+  ASSERT_TRUE(zero.ok()) << zero.status();
+  EXPECT_TRUE(zero->isApprox(body.v_template, 1e-6f));
+  std::vector<float> betas(body.num_shape_components(), 0.0f);
+  betas[0] = 1.5f;
+  betas.back() = -0.75f;
+  absl::StatusOr<Vertices> shaped = loaded->body.ShapedVertices(betas, "shape");
+  ASSERT_TRUE(shaped.ok()) << shaped.status();
+  Eigen::VectorXf b = Eigen::Map<Eigen::VectorXf>(betas.data(), betas.size());
+  Eigen::VectorXf offsets = body.shapedirs * b;  // [N * 3], row 3 v + axis
+  Vertices expected = body.v_template;
+  for (int v = 0; v < body.num_vertices(); ++v) {
+    for (int a = 0; a < 3; ++a) expected(v, a) += offsets(3 * v + a);
+  }
+  EXPECT_LT((*shaped - expected).cwiseAbs().maxCoeff(), 1e-5f);
+  EXPECT_GT((*shaped - *zero).cwiseAbs().maxCoeff(), 1e-3f);
+
+  std::vector<float> too_many(body.num_shape_components() + 1, 0.0f);
+  absl::Status many = loaded->body.ShapedVertices(too_many, "body.shape.values").status();
+  EXPECT_EQ(many.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(many.message().find("body.shape.values: has"), std::string::npos) << many;
+  absl::Status far = loaded->body.ShapedVertices({100.0f}, "body.shape.values").status();
+  EXPECT_NE(far.message().find("body.shape.values[0]: 100 is outside the range of " + body.shape_components[0].name),
+            std::string::npos)
+      << far;
+  EXPECT_FALSE(loaded->body.ShapedVertices({std::nanf("")}, "v").ok());
 }
 
 TEST(ModelBundle, DetectsCorruptionAndRejectsAnotherTopology) {

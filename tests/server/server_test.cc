@@ -196,6 +196,13 @@ TEST(Server, RefusesBadRequestsNamingTheField) {
          r->mutable_body()->set_vertices(v);
        }},
       {"body", [](auto* r) { r->clear_body(); }},
+      {"body.shape.values", [](auto* r) {
+         for (int i = 0; i < 100; ++i) r->mutable_body()->mutable_shape()->add_values(0);
+       }},
+      {"body.shape.values[1]", [](auto* r) {
+         r->mutable_body()->mutable_shape()->add_values(0);
+         r->mutable_body()->mutable_shape()->add_values(50);
+       }},
       {"action", [](auto* r) { r->set_action("moonwalk"); }},
       {"text", [](auto* r) { r->set_text("  "); }},
       {"text", [](auto* r) { r->set_text(std::string(5000, 'a')); }},
@@ -216,6 +223,32 @@ TEST(Server, RefusesBadRequestsNamingTheField) {
         << "message should start with the field: " << result.status.error_message();
     EXPECT_TRUE(result.responses.empty());
   }
+}
+
+TEST(Server, BodiesCanBeGivenAsShapeParameters) {
+  Shared* s = Get();
+  grpc::ClientContext info_context;
+  v1::ModelInfo info;
+  ASSERT_TRUE(s->stub->GetModelInfo(&info_context, {}, &info).ok());
+  ASSERT_GT(info.num_shape_components(), 0);
+  ASSERT_EQ(info.shape_components_size(), info.num_shape_components());
+  EXPECT_FALSE(info.shape_components(0).name().empty());
+  EXPECT_LT(info.shape_components(0).min(), info.shape_components(0).max());
+
+  // All-zero parameters are the template body: the same motion as sending its vertices.
+  const Result by_vertices = Call(*s->stub, WalkRequest(*s, 21));
+  v1::GenerateMotionRequest zero = WalkRequest(*s, 21);
+  zero.mutable_body()->mutable_shape()->add_values(0);
+  const Result by_zero = Call(*s->stub, zero);
+  ASSERT_TRUE(by_vertices.status.ok() && by_zero.status.ok()) << by_zero.status.error_message();
+  EXPECT_LT(MaxDifference(by_vertices.vertices, by_zero.vertices), 1e-4f);
+
+  v1::GenerateMotionRequest tall = WalkRequest(*s, 21);
+  tall.mutable_body()->mutable_shape()->add_values(info.shape_components(0).max());
+  const Result by_tall = Call(*s->stub, tall);
+  ASSERT_TRUE(by_tall.status.ok()) << by_tall.status.error_message();
+  EXPECT_EQ(by_tall.frames, 24);
+  EXPECT_GT(MaxDifference(by_vertices.vertices, by_tall.vertices), 0.01f);  // another body
 }
 
 TEST(Server, ShortDeadlineEndsWithDeadlineExceeded) {

@@ -259,6 +259,14 @@ TEST(Trainer, ResumeIsExact) {
   EXPECT_EQ(Losses(straight.out + "/" + kMetricsFileName),
             Losses(resumed.out + "/" + kMetricsFileName));
 
+  // Resuming a finished run rewrites the bundle and reports the run's last losses.
+  absl::StatusOr<TrainReport> again = TrainDenoiser(resumed, *fx.body, fx.basis, torch::kCPU, false);
+  ASSERT_TRUE(again.ok()) << again.status();
+  EXPECT_EQ(again->resumed_from, 20);
+  EXPECT_GT(again->final_loss, 0);
+  EXPECT_DOUBLE_EQ(again->final_loss, second->final_loss);
+  EXPECT_DOUBLE_EQ(again->validation_loss, second->validation_loss);
+
   // Resuming under another config is refused instead of silently mixing runs.
   TrainConfig other = resumed;
   other.lr = 1e-5f;
