@@ -19,6 +19,7 @@
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "core/util/blas_info.h"
+#include "core/util/malloc_tuning.h"
 
 namespace smd {
 namespace {
@@ -71,7 +72,7 @@ void BM_Forward(benchmark::State& state) {
   state.counters["GFLOP/s"] = benchmark::Counter(ForwardFlops(c, B, F) * state.iterations() / 1e9,
                                                  benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Forward)->ArgsProduct({{1, 3, 4, 12, 48}, {60}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Forward)->ArgsProduct({{1, 3, 4, 12, 16, 24, 32, 48}, {60}})->Unit(benchmark::kMillisecond);
 
 // Args: sampler (0 DDPM, 1 DDIM), steps, motions sampled together.
 void BM_Sample(benchmark::State& state) {
@@ -111,6 +112,7 @@ BENCHMARK(BM_Sample)
 }  // namespace smd
 
 int main(int argc, char** argv) {
+  smd::TuneMallocForLargeTensors();
   for (int i = 1; i < argc; ++i) {
     if (std::strncmp(argv[i], "--model=", 8) == 0) smd::g_model = argv[i] + 8;
   }

@@ -27,6 +27,7 @@
 #include "absl/strings/str_split.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
+#include "core/util/malloc_tuning.h"
 #include "smd/v1/smd.grpc.pb.h"
 #include "tests/server/server_process.h"
 
@@ -34,7 +35,7 @@ ABSL_FLAG(std::string, model, std::string(SMD_SOURCE_DIR) + "/models/smd-default
 ABSL_FLAG(int, frames, 60, "frames per motion");
 ABSL_FLAG(int, steps, 20, "DDIM steps per motion");
 ABSL_FLAG(int, requests, 2, "generations each client sends, one after another");
-ABSL_FLAG(int, max_rows, 12, "the batching server's --max_rows");
+ABSL_FLAG(int, max_rows, 48, "the batching server's --max_rows");
 ABSL_FLAG(std::string, concurrency, "1,4,16", "client counts to measure");
 
 namespace smd {
@@ -214,6 +215,7 @@ int Main() {
 }  // namespace smd
 
 int main(int argc, char** argv) {
+  smd::TuneMallocForLargeTensors();
   absl::ParseCommandLine(argc, argv);
   return smd::Main();
 }

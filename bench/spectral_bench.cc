@@ -18,6 +18,7 @@
 #include "core/spectral/tensor_transform.h"
 #include "core/spectral/transform.h"
 #include "core/util/blas_info.h"
+#include "core/util/malloc_tuning.h"
 
 namespace smd {
 namespace {
@@ -143,6 +144,7 @@ BENCHMARK(BM_TransformTensor)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Us
 }  // namespace smd
 
 int main(int argc, char** argv) {
+  smd::TuneMallocForLargeTensors();
   smd::LogBlasInfo();
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -33,6 +33,7 @@
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "core/util/device.h"
+#include "core/util/malloc_tuning.h"
 #include "server/auth.h"
 #include "server/logging.h"
 #include "server/metrics_endpoint.h"
@@ -117,6 +118,7 @@ absl::Status WarmUp(smd::ModelBundle& bundle, smd::server::Scheduler& scheduler)
 }  // namespace
 
 int main(int argc, char** argv) {
+  smd::TuneMallocForLargeTensors();
   absl::SetProgramUsageMessage("serves shape-conditioned motion generation over gRPC");
   if (!ApplyEnvironment()) return 2;
   absl::ParseCommandLine(argc, argv);

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/util/blas_info.h"
+#include "core/util/malloc_tuning.h"
 #include "spdlog/spdlog.h"
 #include "tools/smd/commands.h"
 
@@ -31,6 +32,7 @@ void ReportStatus(const absl::Status& status, int* exit_code) {
 }  // namespace smd::tools
 
 int main(int argc, char** argv) {
+  smd::TuneMallocForLargeTensors();
   CLI::App app{"smd: shape-conditioned motion diffusion, offline tools"};
   app.require_subcommand(1);
   std::string log_level = "info";
