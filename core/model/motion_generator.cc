@@ -5,6 +5,8 @@
 #include "absl/strings/str_cat.h"
 #include "core/body/body_forward.h"
 #include "core/model/root_trajectory.h"
+#include "core/motion/clip_grounding.h"
+#include "core/motion/foot_locking.h"
 #include "core/util/status_macros.h"
 
 namespace smd {
@@ -173,6 +175,18 @@ MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int 
   m.parents = bundle.body.parents;
   m.joint_names = bundle.body.joint_names;
   return m;
+}
+
+}  // namespace smd
+
+namespace smd {
+
+absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0,
+                                              int k_prime) {
+  MeshMotion motion = ToMeshMotion(bundle, x0, k_prime);
+  SMD_RETURN_IF_ERROR(GroundMeshMotion({}, &motion).status());
+  SMD_RETURN_IF_ERROR(LockPlantedFeet({}, {bundle.body.left_foot, bundle.body.right_foot}, &motion).status());
+  return motion;
 }
 
 }  // namespace smd

@@ -96,6 +96,13 @@ torch::Tensor RegressJoints(const ModelBundle& bundle, const torch::Tensor& vert
 // The world-space meshes, joints and root trajectory of x0, on the CPU, for export.
 MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime = 0);
 
+// The motion smd hands to users: ToMeshMotion, then planted feet put on the ground
+// (GroundMeshMotion) and held still (LockPlantedFeet), with the root translation
+// corrected along with the vertices and joints. smd generate, smd eval and smd-server all
+// use it, so they return the same motion for the same x0.
+absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0,
+                                              int k_prime = 0);
+
 }  // namespace smd
 
 #endif  // SMD_CORE_MODEL_MOTION_GENERATOR_H_

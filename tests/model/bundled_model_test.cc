@@ -14,6 +14,7 @@
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "core/motion/clip_grounding.h"
+#include "core/motion/foot_locking.h"
 
 namespace smd {
 namespace {
@@ -129,6 +130,17 @@ TEST(BundledModel, WalkPromptTravelsWithFeetOnTheGround) {
   EXPECT_LT(raw.floating_mm + raw.penetration_mm, 60.0);
   EXPECT_LT(grounded.floating_mm, 20.0);  // measured 14.3 mm (raw 35.9)
   EXPECT_LT(grounded.max_penetration_mm, 1e-3);
+
+  // Holding planted feet still (what smd generate does last) keeps the walk walking.
+  ASSERT_TRUE(LockPlantedFeet({}, feet, &m).ok());
+  PhysicalMetrics locked = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
+  const Eigen::Vector3f locked_end = m.root_translation.row(m.num_frames() - 1).transpose();
+  const float locked_travel = std::hypot(locked_end.x() - start.x(), locked_end.z() - start.z());
+  std::printf("walk: skating %.1f mm grounded, %.1f mm locked; travelled %.2f m locked\n",
+              grounded.skating_mm, locked.skating_mm, locked_travel);
+  EXPECT_LT(locked.skating_mm, grounded.skating_mm);
+  EXPECT_GT(locked_travel, 1.5f);
+  EXPECT_NEAR(locked.floating_mm, grounded.floating_mm, 1e-3);  // heights untouched
 }
 
 }  // namespace

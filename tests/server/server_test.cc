@@ -150,6 +150,10 @@ TEST(Server, SameSeedSameMotionAloneAmongOthersAndOffline) {
   const int k = s->bundle.config.k;
   torch::Tensor served = torch::from_blob(alone.coefficients.data(), {24, k, 3});
   EXPECT_LT((x0.slice(1, 0, k) - served).abs().max().item<float>(), 1e-4f);
+  // Its root trajectory as smd generate finishes it (feet grounded and held still).
+  MeshMotion finished = *FinishedMeshMotion(s->bundle, x0);
+  std::vector<float> offline(finished.root_translation.data(), finished.root_translation.data() + 24 * 3);
+  EXPECT_LT(MaxDifference(alone.root_translation, offline), 1e-3f);
 }
 
 TEST(Server, SixteenConcurrentRequestsAllSucceed) {

@@ -25,6 +25,7 @@
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "core/motion/clip_grounding.h"
+#include "core/motion/foot_locking.h"
 #include "core/util/device.h"
 #include "core/util/file_util.h"
 #include "core/util/status_macros.h"
@@ -84,7 +85,7 @@ absl::Status RunEval(const EvalArgs& args) {
   options.guidance = {args.guidance_dynamic, args.guidance_shape};
   MotionGenerator generator(&bundle);
   ShapeConsistencyMeter meter(&bundle.shape, bundle.basis);
-  PhysicalSums all, grounded;  // the model's own output, and after contact grounding
+  PhysicalSums all, grounded, locked;  // the model's own output, grounded, and feet locked too
   std::map<std::string, PhysicalSums> per_action;
   const int k = bundle.config.k;
   const auto start = std::chrono::steady_clock::now();
@@ -106,12 +107,19 @@ absl::Status RunEval(const EvalArgs& args) {
                                                 {bundle.body.left_foot, bundle.body.right_foot}));
     all.Add(m);
     per_action[action].Add(m);
-    // What `smd generate` writes: the same motion with planted feet put on the ground.
+    // The same motion with planted feet put on the ground ...
     SMD_RETURN_IF_ERROR(GroundMeshMotion({}, &motion).status());
     SMD_ASSIGN_OR_RETURN(PhysicalMetrics g,
                          ComputePhysicalMetrics(motion.vertices, motion.num_vertices(),
                                                 {bundle.body.left_foot, bundle.body.right_foot}));
     grounded.Add(g);
+    // ... and with planted feet held still: exactly what `smd generate` writes.
+    SMD_RETURN_IF_ERROR(
+        LockPlantedFeet({}, {bundle.body.left_foot, bundle.body.right_foot}, &motion).status());
+    SMD_ASSIGN_OR_RETURN(PhysicalMetrics l,
+                         ComputePhysicalMetrics(motion.vertices, motion.num_vertices(),
+                                                {bundle.body.left_foot, bundle.body.right_foot}));
+    locked.Add(l);
     torch::Tensor v = torch::from_blob(target.data(), {target.rows(), 3}, torch::kFloat32).clone();
     torch::Tensor pelvis = bundle.body.joint_regressor[0].to(torch::kCPU).matmul(v);
     meter.Add(x0.slice(0, 0, x0.size(0)).slice(1, 0, k), v - pelvis);
@@ -141,7 +149,8 @@ absl::Status RunEval(const EvalArgs& args) {
   };
   for (const auto& [name, sums] : per_action) row(name, sums);
   row("all", all);
-  row("all, grounded", grounded);  // after GroundMeshMotion, as smd generate writes them
+  row("all, grounded", grounded);          // after GroundMeshMotion
+  row("all, grounded + locked", locked);   // and LockPlantedFeet: what smd generate writes
 
   if (!args.json.empty()) {
     nlohmann::json j;
@@ -156,6 +165,7 @@ absl::Status RunEval(const EvalArgs& args) {
         {"compression", {sc.compression_mm.mean, sc.compression_mm.std}}};
     j["physical_mm"] = all.Json();
     j["physical_mm_grounded"] = grounded.Json();
+    j["physical_mm_grounded_locked"] = locked.Json();
     for (const auto& [name, sums] : per_action) j["physical_mm_per_action"][name] = sums.Json();
     SMD_RETURN_IF_ERROR(WriteFileAtomically(args.json, j.dump(2) + "\n"));
   }

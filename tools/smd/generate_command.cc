@@ -6,7 +6,8 @@
 //
 // Output: an OBJ sequence (DIR/frame_000.obj ...) or an .npz (core/export/motion_npz.h),
 // in world space with the root rotation and translation re-applied, and the feet put on
-// the ground at their contacts (core/motion/clip_grounding.h GroundMeshMotion).
+// the ground and held still at their contacts (FinishedMeshMotion in
+// core/model/motion_generator.h).
 #include <ATen/Parallel.h>
 
 #include <chrono>
@@ -21,7 +22,6 @@
 #include "core/geometry/obj_sequence.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
-#include "core/motion/clip_grounding.h"
 #include "core/util/device.h"
 #include "core/util/status_macros.h"
 #include "spdlog/spdlog.h"
@@ -81,12 +81,9 @@ absl::Status RunGenerate(const GenerateArgs& args) {
     SMD_ASSIGN_OR_RETURN(z_d, generator.ActionEmbedding(args.action));
   }
   SMD_ASSIGN_OR_RETURN(torch::Tensor x0, generator.Generate(z_d, z_s, options));
-  MeshMotion motion = ToMeshMotion(bundle, x0, args.k_prime);
-  // The model's feet float or sink by a few cm (docs/MODEL.md); planted feet are put on
-  // the ground by a per-frame vertical shift that leaves the pose alone.
-  SMD_ASSIGN_OR_RETURN(ContactGroundingReport grounding, GroundMeshMotion({}, &motion));
-  spdlog::debug("grounding: {} contact frames, mean shift {:.3f} m", grounding.contact_frames,
-                grounding.mean_shift);
+  // The model's feet float, sink and slide by a few cm (docs/MODEL.md): planted feet are
+  // put on the ground and held still by shifting the body, leaving the pose alone.
+  SMD_ASSIGN_OR_RETURN(MeshMotion motion, FinishedMeshMotion(bundle, x0, args.k_prime));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
