@@ -7,7 +7,10 @@
 #   4. build a small procedural motion dataset (spectral coefficients, captions, splits);
 #   5. export one of its motions as an OBJ sequence;
 #   6. with the bundled default model (models/smd-default.smdmodel), generate "a person
-#      walks forward" for the random body of step 2, as an OBJ sequence and an .npz.
+#      walks forward" for the random body of step 2, as an OBJ sequence and an .npz;
+#   7. serve that model with smd-server, call it from an independent gRPC client (Python
+#      stubs generated from proto/: health, reflection, 4 concurrent generations), read
+#      its Prometheus metrics, and stop it with SIGTERM (graceful drain, exit 0).
 #
 #   scripts/main-job.sh            (outputs land in ./out)
 set -euo pipefail
@@ -32,6 +35,26 @@ mkdir -p out
 "$smd" generate --model models/smd-default.smdmodel --mesh out/body-random-tpose.obj \
   --action jumping_jacks --frames 80 --seed 2 --out out/jumping-jacks.npz
 
+# 7. The service. Ports 0: the server picks free ones and prints them on stdout.
+coproc SERVER { exec build/server/smd-server --model models/smd-default.smdmodel \
+  --address 127.0.0.1:0 --metrics_address 127.0.0.1:0 2>out/smd-server.log; }
+read -r metrics_line <&"${SERVER[0]}"
+read -r listening_line <&"${SERVER[0]}"
+echo "$metrics_line"
+echo "$listening_line"
+/usr/bin/python3 tests/server/python/independent_client.py --address "127.0.0.1:${listening_line##* }" \
+  --proto-dir proto --work-dir out/python-client --concurrency 4
+/usr/bin/python3 - "${metrics_line##* }" <<'PY'
+import sys, urllib.request
+text = urllib.request.urlopen("http://127.0.0.1:%s/metrics" % sys.argv[1]).read().decode()
+for line in text.splitlines():
+    if line.startswith(("smd_requests_total", "smd_generated_frames_total", "smd_denoise_steps_total")):
+        print("metrics:", line)
+PY
+kill -TERM "$SERVER_PID"
+wait "$SERVER_PID"
+echo "smd-server drained and exited 0 (log: out/smd-server.log)"
+
 cat <<'DONE'
 
 main job done. Outputs in out/:
@@ -41,4 +64,5 @@ main job done. Outputs in out/:
   clip-demo/frame_*.obj    one motion of that dataset as an OBJ sequence
   walk/frame_*.obj         the bundled model's "a person walks forward" on the random body
   jumping-jacks.npz        jumping jacks on the same body (vertices, joints, root, faces)
+  smd-server.log           the server's log of the 4 generations it served
 DONE
