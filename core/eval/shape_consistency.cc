@@ -22,7 +22,7 @@ ShapeConsistencyMeter::ShapeConsistencyMeter(ShapeModel* shape, torch::Tensor ba
 
 torch::Tensor ShapeConsistencyMeter::TPose(const torch::Tensor& coefficients) {
   torch::Tensor z = shape_->Embed(coefficients);
-  torch::Tensor decoded = shape_->net->Decode(z) * shape_->std + shape_->mean;  // [B, k, 3]
+  torch::Tensor decoded = shape_->Decode(z);  // [B, k, 3]
   return basis_.matmul(decoded);
 }
 

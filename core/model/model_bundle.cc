@@ -120,6 +120,8 @@ torch::Tensor ShapeModel::Embed(const torch::Tensor& coefficients) {
   return net->Encode((coefficients - mean) / std);
 }
 
+torch::Tensor ShapeModel::Decode(const torch::Tensor& z) { return net->Decode(z) * std + mean; }
+
 absl::Status SaveShapeModel(ShapeModel& model, const std::string& path) {
   torch::serialize::OutputArchive archive;
   WriteShapeModel(archive, model);

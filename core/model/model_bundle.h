@@ -83,6 +83,9 @@ struct ShapeModel {
 
   // Canonical coefficients [B, k, 3] (un-normalised) -> z_s [B, latent], no gradient.
   torch::Tensor Embed(const torch::Tensor& coefficients);
+  // z_s [B, latent] -> the T-pose's canonical coefficients [B, k, 3], un-normalised (the
+  // decoder's output scaled back by std and mean). Keeps the gradient, for training.
+  torch::Tensor Decode(const torch::Tensor& z);
 };
 
 struct ModelBundle {

@@ -14,6 +14,7 @@
 #include "core/data/dataset_format.h"
 #include "core/data/progress.h"
 #include "core/model/model_bundle.h"
+#include "core/train/losses.h"
 #include "core/train/motion_training_set.h"
 #include "core/train/run_log.h"
 #include "core/util/file_util.h"
@@ -39,10 +40,11 @@ torch::Tensor ContrastiveLoss(const torch::Tensor& z_t, const torch::Tensor& z_a
   return (torch::logsumexp(negatives, 1) - positive).mean();
 }
 
-// Per-vertex squared error (m^2) of decoded coefficients against the T-pose, by Parseval.
-torch::Tensor MeshLoss(const torch::Tensor& out_n, const torch::Tensor& tpose,
-                       const torch::Tensor& mean, const torch::Tensor& std, int num_vertices) {
-  return (out_n * std + mean - tpose).square().sum({1, 2}).mean() / (3.0 * num_vertices);
+// Per-vertex squared error (m^2) of decoded coefficients [B, k, 3] against the T-pose's,
+// by Parseval: the denoiser's canonical-mesh loss with each mesh as a one-frame motion.
+torch::Tensor MeshLoss(const torch::Tensor& decoded, const torch::Tensor& tpose, int num_vertices) {
+  torch::Tensor one_frame = torch::ones({decoded.size(0), 1}, decoded.options().dtype(torch::kBool));
+  return CanonicalMeshLoss(decoded.unsqueeze(1), tpose.unsqueeze(1), one_frame, num_vertices);
 }
 
 struct Evaluation {
@@ -63,7 +65,7 @@ Evaluation Evaluate(ShapeModel& model, const std::vector<TrainingSubject>& subje
     torch::Tensor posed = s.posed.to(device);
     torch::Tensor tpose = s.tpose.to(device);
     torch::Tensor z = model.Embed(posed);
-    torch::Tensor out = model.net->Decode(z) * model.std + model.mean;
+    torch::Tensor out = model.Decode(z);
     error += (out - tpose).square().sum({1, 2}).div(num_vertices).sqrt().sum().item<double>();
     meshes += posed.size(0);
     first.push_back(z[0]);
@@ -135,8 +137,8 @@ absl::StatusOr<ShapeTrainReport> TrainShapeModel(const ShapeTrainConfig& c,
       }
       torch::Tensor z_t = model.net->Encode((tpose - model.mean) / model.std);
       torch::Tensor z_a = model.net->Encode((posed - model.mean) / model.std);
-      torch::Tensor mesh = 0.5 * (MeshLoss(model.net->Decode(z_t), tpose, model.mean, model.std, m.num_vertices) +
-                                  MeshLoss(model.net->Decode(z_a), tpose, model.mean, model.std, m.num_vertices));
+      torch::Tensor mesh = 0.5 * (MeshLoss(model.Decode(z_t), tpose, m.num_vertices) +
+                                  MeshLoss(model.Decode(z_a), tpose, m.num_vertices));
       torch::Tensor contrast = ContrastiveLoss(z_t, z_a, c.temperature);
       torch::Tensor loss = c.mesh_weight * mesh + c.contrast_weight * contrast;
       opt.zero_grad();
