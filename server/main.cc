@@ -30,6 +30,7 @@
 #include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "core/util/device.h"
@@ -63,12 +64,6 @@ ABSL_FLAG(std::string, auth_token_file, "",
           "file holding a bearer token that every MotionService call must send as "
           "\"authorization: Bearer <token>\" (health and reflection stay open)");
 
-// The flags that SMD_<NAME> environment variables may set.
-constexpr const char* kEnvironmentFlags[] = {
-    "model", "address", "device", "max_rows", "max_queue", "default_steps", "grace_seconds",
-    "max_chunk_bytes", "metrics_address", "log_level", "log_format", "tls_cert", "tls_key",
-    "tls_client_ca", "auth_token_file"};
-
 namespace {
 
 int signal_pipe[2] = {-1, -1};
@@ -78,14 +73,16 @@ void OnSignal(int signal) {
   [[maybe_unused]] ssize_t n = write(signal_pipe[1], &byte, 1);  // async-signal-safe
 }
 
-// Applies SMD_<FLAG> variables; the command line, parsed afterwards, overrides them.
+// Applies SMD_<FLAG> variables for this file's flags; the command line, parsed afterwards,
+// overrides them. Taken from the flag registry, so a new flag gets its variable for free.
 bool ApplyEnvironment() {
-  for (const char* name : kEnvironmentFlags) {
+  for (const auto& [name, flag] : absl::GetAllFlags()) {
+    if (!absl::EndsWith(flag->Filename(), "server/main.cc")) continue;
     const std::string variable = "SMD_" + absl::AsciiStrToUpper(name);
     const char* value = std::getenv(variable.c_str());
     if (value == nullptr) continue;
     std::string error;
-    if (!absl::FindCommandLineFlag(name)->ParseFrom(value, &error)) {
+    if (!flag->ParseFrom(value, &error)) {
       std::fprintf(stderr, "smd-server: %s=\"%s\": %s\n", variable.c_str(), value, error.c_str());
       return false;
     }

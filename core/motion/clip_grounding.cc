@@ -234,13 +234,9 @@ absl::StatusOr<ContactGroundingReport> GroundMeshMotion(const ContactGroundingOp
   SMD_ASSIGN_OR_RETURN(const LowestVertexTrack track, TrackLowestVertex(*motion));
   ContactGroundingReport report;
   const std::vector<float> shift = ContactGroundShift(track, motion->fps, options, &report);
-  for (int f = 0; f < motion->num_frames(); ++f) {
-    for (int v = 0; v < motion->num_vertices(); ++v) motion->vertices(f, v * 3 + 1) -= shift[f];
-    for (int j = 0; j < motion->num_joints(); ++j) motion->joints(f, j * 3 + 1) -= shift[f];
-    if (motion->root_translation.rows() == motion->num_frames()) {
-      motion->root_translation(f, 1) -= shift[f];
-    }
-  }
+  std::vector<Eigen::Vector3f> offsets;
+  for (float down : shift) offsets.emplace_back(0.0f, -down, 0.0f);
+  ShiftFrames(offsets, motion);
   return report;
 }
 

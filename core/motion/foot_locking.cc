@@ -52,21 +52,11 @@ absl::StatusOr<FootLockReport> LockPlantedFeet(const FootLockOptions& options,
     ++report.planted_steps;
     correction_sum += std::hypot(dx / weight, dz / weight);
   }
+  std::vector<Eigen::Vector3f> offsets;
   for (int f = 0; f < F; ++f) {
-    const float ox = static_cast<float>(offset_x[f]), oz = static_cast<float>(offset_z[f]);
-    for (int v = 0; v < N; ++v) {
-      motion->vertices(f, 3 * v) += ox;
-      motion->vertices(f, 3 * v + 2) += oz;
-    }
-    for (int j = 0; j < motion->num_joints(); ++j) {
-      motion->joints(f, 3 * j) += ox;
-      motion->joints(f, 3 * j + 2) += oz;
-    }
-    if (motion->root_translation.rows() == F) {
-      motion->root_translation(f, 0) += ox;
-      motion->root_translation(f, 2) += oz;
-    }
+    offsets.emplace_back(static_cast<float>(offset_x[f]), 0.0f, static_cast<float>(offset_z[f]));
   }
+  ShiftFrames(offsets, motion);
   if (report.planted_steps > 0) report.mean_correction = static_cast<float>(correction_sum / report.planted_steps);
   report.total_offset = static_cast<float>(std::hypot(offset_x[F - 1], offset_z[F - 1]));
   return report;

@@ -28,6 +28,11 @@ struct MeshMotion {
   int num_joints() const { return static_cast<int>(joints.cols() / 3); }
 };
 
+// Adds offsets[f] (metres) to every vertex and joint of frame f and to its root
+// translation (when present): moving the whole body without changing its pose.
+// REQUIRES: offsets.size() == motion->num_frames().
+void ShiftFrames(const std::vector<Eigen::Vector3f>& offsets, MeshMotion* motion);
+
 }  // namespace smd
 
 #endif  // SMD_CORE_MOTION_MESH_MOTION_H_
