@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -18,7 +19,12 @@
 #include "core/body/procedural_body.h"
 #include "core/eval/physical_metrics.h"
 #include "core/motion/foot_contact.h"
+#include "core/motion/bvh.h"
+#include "core/motion/bvh_retarget.h"
 #include "core/motion/internal/clip_posing.h"
+#include "core/motion/joint_mapping.h"
+#include "core/motion/motion_descriptions.h"
+#include "tests/testing/shared_data.h"
 
 namespace smd {
 namespace {
@@ -172,7 +178,19 @@ Eigen::Vector3f RootTiltInHeadingFrame(const MotionClip& clip, int f) {
   return tilt.angle() * tilt.axis();
 }
 
-SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
+// The leg joints (hips, knees, ankles, feet), the rest of the body below the root, and
+// every joint below the root.
+const std::vector<int> kLegJoints = {1, 2, 4, 5, 7, 8, 10, 11};
+std::vector<int> JointsExcept(const std::vector<int>& excluded) {
+  std::vector<int> joints;
+  for (int j = 1; j < 24; ++j) {
+    if (std::find(excluded.begin(), excluded.end(), j) == excluded.end()) joints.push_back(j);
+  }
+  return joints;
+}
+
+// Smoothness over `joints` (limits are checked on every joint).
+SmoothnessReport MeasureSmoothness(const MotionClip& clip, const std::vector<int>& joints) {
   SmoothnessReport r;
   const std::array<JointLimit, 24>& limits = ProceduralJointLimits();
   for (int f = 0; f < clip.num_frames(); ++f) {
@@ -190,7 +208,7 @@ SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
       }
     }
   }
-  for (int j = 1; j < 24; ++j) {
+  for (int j : joints) {
     for (int f = 0; f + 2 < clip.num_frames(); ++f) {
       const float a = Step(clip, f, j), b = Step(clip, f + 1, j);
       if (std::max(a, b) > r.max_step) {
@@ -208,35 +226,45 @@ SmoothnessReport MeasureSmoothness(const MotionClip& clip) {
   return r;
 }
 
-// KNOWN DEFECT (issue 4, still open for these): they exceed the bounds below for the
-// seeds tested (measured after the jump, sit and jumping-jack fixes, worst over seeds
-// 1-3): walk step 0.82 / accel 0.67 and run 0.83 / 0.70 at the knees (the swing knee is
-// re-derived from the hip-ankle distance near full extension; a swing knee curve from
-// the stance IK flexion at lift-off to the one at touch-down was tried and did not help,
-// because the stance IK knee itself changes at ~0.5 rad/frame right after heel strike),
-// and run also leaves the ankle dorsiflexion limit (-1.15) by up to 0.19 rad. Measured
-// since: the worst knee frames are partly at the clip ends (walk seed 2 frames 0-4: the
-// swing knee 0.28 -> 1.10 in the first frame; run seed 3 frames 0-3 and 77), partly at
-// heel strike (walk seed 1 frame 25: the landing knee 0.88 -> 0.12 -> 0.41; the pelvis
-// is allowed above the landing leg's reach by 0.5 * LiftProfile(sw) until touch-down, so
-// the IK straightens that knee; relaxing it earlier lowers this step to 0.62).
-// Tried and not kept (each helps some seeds, none passes; run's ankle violations grow):
-// relaxing only the first 60% of the swing (walk 0.62-0.84 / 0.50-0.57), capping the
-// reach at 93% instead of 97% (walk 0.57-0.72 / 0.47-0.57, run 0.63-0.77 / 0.56-0.72).
-// The bounds are right; the generators must change. (jumping_jacks, seed 1 accel 0.34 at the knee
-// on landing, holds at 0.25 with the knees more bent on the ground. crawl, smooth at step 0.29 / accel 0.25, failed only the
-// root limit on the raw axis-angle; the root is now checked on its tilt in the heading
-// frame and crawl holds. kick seed 3, 0.63 / 0.40 with three kicks in 3.6 s, holds at
-// 0.42 / 0.20 since each kick takes at least 1.5 s.)
-bool KnownNotSmooth(Action action) {
-  switch (action) {
-    case Action::kWalk: case Action::kRun:
-      return true;
-    default:
-      return false;
+// Smoothness at 20 fps. Per-frame rotation of a joint (step): at most 0.6 rad (12 rad/s,
+// the peak of a fast kick or throw; a pop from a discontinuity is a larger jump at one
+// frame). Change of that rotation between consecutive steps (accel, angular acceleration
+// x dt^2): at most 0.3 rad, i.e. 120 rad/s^2; C1 curves sampled at 20 fps stay well below,
+// a velocity discontinuity of a fast joint would not.
+constexpr float kMaxStep = 0.6f, kMaxAccel = 0.3f;
+// The legs of a walk or run are held to what real capture does instead: heel strike
+// reverses the knee within a frame or two, so even captured gaits exceed 0.3. The 40
+// CMU walks and runs in ../shared/data, retargeted to this body at 20 fps, reach leg steps
+// of 0.29-0.62 rad and accels of 0.20-0.58 rad (GaitBoundsHoldForRealCapture checks that
+// they pass these bounds). A pop from a discontinuity still shows as a larger jump.
+constexpr float kMaxGaitLegStep = 0.65f, kMaxGaitLegAccel = 0.6f;
+
+bool IsGait(Action action) { return action == Action::kWalk || action == Action::kRun; }
+
+// Checks `clip` against the bounds above; `gait` applies the gait bounds to the legs.
+void ExpectSmoothAndWithinLimits(const MotionClip& clip, bool gait) {
+  const SmoothnessReport body = MeasureSmoothness(clip, gait ? JointsExcept(kLegJoints)
+                                                             : JointsExcept({}));
+  EXPECT_TRUE(body.finite);
+  EXPECT_EQ(body.limit_violations, 0) << body.first_violation;
+  EXPECT_LT(body.max_step, kMaxStep) << "joint " << body.step_joint << " frame " << body.step_frame;
+  EXPECT_LT(body.max_accel, kMaxAccel) << "joint " << body.accel_joint << " frame " << body.accel_frame;
+  if (gait) {
+    const SmoothnessReport legs = MeasureSmoothness(clip, kLegJoints);
+    EXPECT_LT(legs.max_step, kMaxGaitLegStep)
+        << "joint " << legs.step_joint << " frame " << legs.step_frame;
+    EXPECT_LT(legs.max_accel, kMaxGaitLegAccel)
+        << "joint " << legs.accel_joint << " frame " << legs.accel_frame;
   }
 }
 
+// History of the gait legs (worst over seeds 1-3): walk 0.82 / 0.67 and run 0.83 / 0.70 at
+// the knees, run also 0.19 rad past the ankle's -1.15 limit, until the pelvis height became
+// a least-squares fit for smooth legs (core/motion/internal/pelvis_height.h), walking kept
+// more knee flexion in stance and both gaits lifted the swing foot less: 0.64 / 0.52 and
+// 0.59 / 0.54 now. Over seeds 1-12 the legs stay within 0.64 / 0.54, but walk seeds 8, 11,
+// 12 and run seeds 5, 6, 12 leave the hip's +-0.6 adduction range by up to 0.07 rad on
+// turns (before the fit: walk 8, 12 and run 3, 4, 5, 6, 8, 9, 12, mostly the ankle).
 TEST_P(EveryAction, WithinJointLimitsAndSmooth) {
   const Action action = static_cast<Action>(GetParam());
   const Fixture& fx = Shared();
@@ -244,23 +272,58 @@ TEST_P(EveryAction, WithinJointLimitsAndSmooth) {
     SCOPED_TRACE(absl::StrCat(ActionName(action), " seed ", seed));
     std::vector<float> shape = ShapeWith(fx.body, "stature", 0.5f * (static_cast<int>(seed) - 2));
     const MotionClip clip = Generate(SampleProceduralSpec(action, shape, seed));
-    const SmoothnessReport r = MeasureSmoothness(clip);
+    const SmoothnessReport r = MeasureSmoothness(clip, JointsExcept({}));
     std::printf("%s seed %u: step %.3f (joint %d frame %d) accel %.3f (joint %d frame %d) "
                 "limit violations %d%s%s\n",
                 ActionName(action).c_str(), seed, r.max_step, r.step_joint, r.step_frame,
                 r.max_accel, r.accel_joint, r.accel_frame, r.limit_violations,
                 r.limit_violations > 0 ? ", first " : "", r.first_violation.c_str());
-    ASSERT_TRUE(r.finite);
-    if (KnownNotSmooth(action)) continue;  // measured and printed above, not yet held
-    EXPECT_EQ(r.limit_violations, 0) << r.first_violation;
-    // Smoothness at 20 fps. Per-frame rotation of a joint: at most 0.6 rad (12 rad/s, the
-    // peak of a fast kick or throw; a pop from a discontinuity is a larger jump at one
-    // frame). Change of that rotation between consecutive steps (angular acceleration x
-    // dt^2): at most 0.3 rad, i.e. 120 rad/s^2; C1 curves sampled at 20 fps stay well
-    // below, a velocity discontinuity of a fast joint would not.
-    EXPECT_LT(r.max_step, 0.6f) << "joint " << r.step_joint << " frame " << r.step_frame;
-    EXPECT_LT(r.max_accel, 0.3f) << "joint " << r.accel_joint << " frame " << r.accel_frame;
+    ExpectSmoothAndWithinLimits(clip, IsGait(action));
   }
+}
+
+TEST(ProceduralMotion, GaitBoundsHoldForRealCapture) {
+  // The gait leg bounds above are no stricter than real people: every CMU walk and run
+  // passes them on the legs. The first and last 3 frames are left out (the clips start
+  // from a T-pose), and so is 09_10, a damaged capture (see bvh_retarget_test.cc).
+  SMD_SHARED_FILE_OR_SKIP(tsv, "cmu-mocap/descriptions.tsv");
+  absl::StatusOr<std::map<std::string, std::string>> descriptions = ReadDescriptionsTsv(tsv);
+  ASSERT_TRUE(descriptions.ok()) << descriptions.status();
+  const Fixture& fx = Shared();
+  std::vector<JointMapping> mappings;
+  for (const char* name : {"cmu_daz_to_smpl.json", "cmu_asf_to_smpl.json"}) {
+    absl::StatusOr<JointMapping> m =
+        ReadJointMapping(absl::StrCat(SMD_SOURCE_DIR, "/models/retarget/", name));
+    ASSERT_TRUE(m.ok()) << m.status();
+    mappings.push_back(*std::move(m));
+  }
+  int checked = 0;
+  for (const auto& [stem, description] : *descriptions) {
+    const std::string action = ActionLabelFromDescription(description);
+    if ((action != "walk" && action != "run") || stem == "09_10") continue;
+    const std::string path = testing::SharedDataDirectory() + "/cmu-mocap/bvh/" + stem + ".bvh";
+    absl::StatusOr<BvhMotion> bvh = ReadBvh(path);
+    ASSERT_TRUE(bvh.ok()) << bvh.status();
+    absl::StatusOr<const JointMapping*> mapping = ChooseJointMapping(mappings, *bvh, fx.body);
+    ASSERT_TRUE(mapping.ok()) << path << ": " << mapping.status();
+    RetargetOptions options;
+    options.fps = 20;
+    options.drop_first_frame = *mapping == &mappings[0];  // as the CMU import tests
+    absl::StatusOr<MotionClip> clip = RetargetBvh(*bvh, fx.body, **mapping, options);
+    ASSERT_TRUE(clip.ok()) << path << ": " << clip.status();
+    const int trim = 3, n = clip->num_frames() - 2 * trim;
+    ASSERT_GT(n, 10) << path;
+    MotionClip inner = *clip;
+    inner.root_translation = RowMatrixXf(clip->root_translation.middleRows(trim, n));
+    inner.joint_rotations = RowMatrixXf(clip->joint_rotations.middleRows(trim, n));
+    const SmoothnessReport legs = MeasureSmoothness(inner, kLegJoints);
+    std::printf("%s (%s): legs step %.3f accel %.3f\n", stem.c_str(), action.c_str(),
+                legs.max_step, legs.max_accel);
+    EXPECT_LT(legs.max_step, kMaxGaitLegStep) << stem;
+    EXPECT_LT(legs.max_accel, kMaxGaitLegAccel) << stem;
+    ++checked;
+  }
+  EXPECT_GE(checked, 35);
 }
 
 INSTANTIATE_TEST_SUITE_P(Actions, EveryAction, ::testing::Range(0, kNumActions),
@@ -474,7 +537,7 @@ TEST(ProceduralMotion, GeneratesABatchOfMixedClips) {
         SampleProceduralSpec(action, ShapeWith(fx.body, "mass", 0.1f * i), 100 + i));
     ASSERT_TRUE(ValidateMotionClip(clip, 24).ok());
     EXPECT_EQ(clip.num_frames(), 80);
-    EXPECT_TRUE(MeasureSmoothness(clip).finite);
+    EXPECT_TRUE(MeasureSmoothness(clip, JointsExcept({})).finite);
   }
 }
 

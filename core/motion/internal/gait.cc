@@ -6,6 +6,7 @@
 
 #include "core/motion/internal/curves.h"
 #include "core/motion/internal/ground_path.h"
+#include "core/motion/internal/pelvis_height.h"
 #include "core/motion/internal/pose_track.h"
 #include "core/motion/internal/stance.h"
 #include "core/motion/internal/two_bone_ik.h"
@@ -31,6 +32,11 @@ struct GaitParams {
   float elbow;        // rad, mean elbow flexion
   float pelvis_yaw;   // rad, pelvis rotation amplitude
   float swing_knee;   // rad, peak knee flexion imposed in swing
+  // Fraction of full leg reach the pelvis may use. Walking keeps more knee flexion in
+  // stance (0.94): near full extension a knee's angle is hypersensitive to the hip-ankle
+  // distance and snapped at heel strike. Running lands on a more flexed knee anyway and
+  // needs the reach for its longer strides (0.98).
+  float reach;
   bool run;
 };
 
@@ -51,7 +57,10 @@ GaitParams MakeParams(const Subject& s, const MotionVariation& v, bool run) {
   p.duty = run ? std::clamp(0.38f - 0.05f * (froude - 1.0f), 0.3f, 0.42f)
                : std::clamp(0.64f - 0.15f * (froude - 0.22f), 0.58f, 0.68f);
   const float amp = v.amplitude;
-  p.lift = (run ? 0.16f : 0.085f) * scale * (0.8f + 0.2f * amp);
+  // Lower lifts bend the swing knee less as the ankle passes under the hip (it peaked at
+  // 1.35 rad and then had to extend by 0.7 rad per frame before heel strike); lower still
+  // and the toes stay within the ground-contact band as the foot starts to travel.
+  p.lift = (run ? 0.11f : 0.06f) * scale * (0.8f + 0.2f * amp);
   p.heel_rise = run ? 0.55f : 0.45f;
   p.toe_up = run ? 0.1f : 0.2f;
   p.track_half_width = s.hip_half_width * (run ? 0.55f : 0.85f);
@@ -63,6 +72,7 @@ GaitParams MakeParams(const Subject& s, const MotionVariation& v, bool run) {
   p.elbow = run ? 1.4f : 0.3f;
   p.pelvis_yaw = (run ? 0.1f : 0.08f) * amp;
   p.swing_knee = run ? 1.1f : 0.7f;
+  p.reach = run ? 0.98f : 0.94f;
   return p;
 }
 
@@ -190,9 +200,11 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
   // which the knees then absorbed as a > 0.7 rad/frame jump. An erosion (running minimum
   // over +-2r frames) followed by two box blurs of radius r stays at or below every
   // frame's limit (each output averages minima over windows that contain that frame)
-  // and is C1 in time.
+  // and is C1 in time. That is only the starting point: SmoothPelvisHeights then moves
+  // the height, under the same per-frame limits, to where the leg joints accelerate least
+  // (a C1 height still made the knees snap at heel strike, see pelvis_height.h).
   const int r = std::max(1, static_cast<int>(std::lround(0.05f * in.fps)));
-  std::vector<float> height(in.frames);
+  std::vector<float> height(in.frames), preferred_height(in.frames);
   for (int f = 0; f < in.frames; ++f) {
     const float t = in.time(f);
     const float ratio = path.SpeedRatio(t);
@@ -213,9 +225,10 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
     for (int k = 0; k < 2; ++k) {
       const FootTarget foot = planner.Evaluate(k, t);
       candidates[1 + k] =
-          ReachableHeight(s, kLHip + k, pelvis, root, foot.ankle, 0.97f) + 0.5f * foot.relax;
+          ReachableHeight(s, kLHip + k, pelvis, root, foot.ankle, p.reach) + 0.5f * foot.relax;
     }
     height[f] = SmoothMin(candidates, 3, 0.01f);
+    preferred_height[f] = candidates[0];
   }
   const auto clamp_frame = [&](int g) { return std::clamp(g, 0, in.frames - 1); };
   std::vector<float> eroded(in.frames), tmp(in.frames);
@@ -233,7 +246,7 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
     eroded.swap(tmp);
   }
 
-  for (int f = 0; f < in.frames; ++f) {
+  const auto pose_at = [&](int f, float h, bool* grounded) {
     const float t = in.time(f);
     const float ratio = path.SpeedRatio(t);
     const float phase = planner.FootPhase(0, t);
@@ -249,7 +262,7 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
     Eigen::Vector3f pelvis = path.Position(t) + p.sway * ratio * std::cos(mid) * left;
 
     FootTarget feet[2] = {planner.Evaluate(0, t), planner.Evaluate(1, t)};
-    pelvis.y() = eroded[f];
+    pelvis.y() = h;
     pose.pelvis = pelvis;
 
     for (int k = 0; k < 2; ++k) {
@@ -260,7 +273,7 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
                  HeadingDirection(0.5f * (heading + feet[k].yaw)), &pose, feet[k].min_knee);
       pose.local[kLFoot + k] = RotX(feet[k].toe_bend);
     }
-    track.grounded[f] = (feet[0].stance || feet[1].stance) ? 1 : 0;
+    if (grounded != nullptr) *grounded = feet[0].stance || feet[1].stance;
 
     // Trunk: counter-rotation of the chest, a little extra lean when running, head level.
     pose.local[kSpine1] = RotY(-0.4f * yaw_osc);
@@ -276,7 +289,26 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
                           0.25f * std::max(forward, 0.0f);
       pose.local[kLElbow + k] = RotY(-side * elbow);
     }
-    track.frames[f] = pose;
+    return pose;
+  };
+  // The leg angles the fit smooths: axis-angle of both hips, knees and ankles.
+  std::vector<float> preferred(in.frames);
+  for (int f = 0; f < in.frames; ++f) preferred[f] = std::min(preferred_height[f], height[f]);
+  const std::vector<float> heights = SmoothPelvisHeights(
+      height, preferred, eroded, in.fps, [&](int f, float h) {
+        const FramePose pose = pose_at(f, h, nullptr);
+        Eigen::VectorXf angles(18);
+        for (int k = 0; k < 2; ++k) {
+          for (int j = 0; j < 3; ++j) {
+            angles.segment<3>(9 * k + 3 * j) = ToAxisAngle(pose.local[kLHip + k + 3 * j]);
+          }
+        }
+        return angles;
+      });
+  for (int f = 0; f < in.frames; ++f) {
+    bool grounded = false;
+    track.frames[f] = pose_at(f, heights[f], &grounded);
+    track.grounded[f] = grounded ? 1 : 0;
   }
   return track;
 }
