@@ -29,6 +29,7 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(TinyGLTF REQUIRED)  # Debian's shared build of tinygltf (libtinygltf-dev)
 find_package(BLAS REQUIRED)
 find_library(LAPACKE_LIBRARY lapacke REQUIRED)
 

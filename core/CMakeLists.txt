@@ -17,6 +17,7 @@ target_link_libraries(smd_core
     ${TORCH_LIBRARIES}
   PRIVATE
     nlohmann_json::nlohmann_json
+    TinyGLTF::TinyGLTF
     ZLIB::ZLIB
     ${LAPACKE_LIBRARY}
     ${BLAS_LIBRARIES}

@@ -13,11 +13,14 @@
 #   abseil/spdlog  - Status/StatusOr, flags, logging
 #   gtest/benchmark- tests and benchmarks
 #   cli11/json     - command-line parsing of the smd tool, JSON manifests
+#   tinygltf       - glTF 2.0 (.glb) motion export
 #   grpc/protobuf  - smd-server and smd-client (gRPC 1.51, Protobuf 3.21, protoc plugin)
 #   cpp-httplib    - the server's /metrics HTTP endpoint (prometheus-cpp is not in Debian 12)
 #   openssl        - tests make throwaway TLS certificates
 #   prometheus     - a real Prometheus scrapes smd-server in the integration tests
 #   python3-grpcio - an independent gRPC client (Python stubs generated from the .proto)
+#   chromium       - the viewer test drives a real headless browser (playwright-core)
+#   node + npm     - web/: three.js for the viewer, the Khronos glTF validator, playwright-core
 set -euo pipefail
 
 packages=(
@@ -27,10 +30,11 @@ packages=(
   libeigen3-dev libspectra-dev liblapacke-dev
   libabsl-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev zlib1g-dev
+  libcli11-dev nlohmann-json3-dev zlib1g-dev libtinygltf-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libcpp-httplib-dev openssl
   prometheus python3-grpcio python3-protobuf
+  chromium
 )
 
 SUDO=""
@@ -60,4 +64,19 @@ if [ -e "$arch_dir/openblas-pthread/libblas.so.3" ]; then
     "$arch_dir/openblas-pthread/libblas.so.3" >/dev/null
   $SUDO update-alternatives --set "liblapack.so.3-x86_64-linux-gnu" \
     "$arch_dir/openblas-pthread/liblapack.so.3" >/dev/null
+fi
+
+# Node.js for web/ (any packaged Node >= 18; a nodesource build also brings npm), then the
+# npm packages pinned by web/package-lock.json.
+if ! command -v npm >/dev/null 2>&1; then
+  echo "install-deps: installing nodejs npm"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [ ! -d "$repo_root/web/node_modules" ] || \
+   [ "$repo_root/web/package-lock.json" -nt "$repo_root/web/node_modules" ]; then
+  echo "install-deps: npm ci in web/"
+  (cd "$repo_root/web" && npm ci --no-audit --no-fund --loglevel=error)
+  touch "$repo_root/web/node_modules"
 fi

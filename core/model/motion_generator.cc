@@ -174,6 +174,7 @@ MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int 
   m.faces = bundle.body.TemplateMesh().faces;
   m.parents = bundle.body.parents;
   m.joint_names = bundle.body.joint_names;
+  m.rest_joints = rows(RegressJoints(bundle, bundle.body.template_vertices.unsqueeze(0)).flatten(1));
   return m;
 }
 

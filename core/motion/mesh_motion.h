@@ -22,6 +22,9 @@ struct MeshMotion {
   Faces faces;            // [M, 3]
   std::vector<int> parents;            // [J]
   std::vector<std::string> joint_names;  // [J]
+  // [1, J * 3] the body's joints in its rest (T) pose, for skeletal exports (BVH); empty
+  // when unknown.
+  Rows rest_joints;
 
   int num_frames() const { return static_cast<int>(vertices.rows()); }
   int num_vertices() const { return static_cast<int>(vertices.cols() / 3); }

@@ -2,10 +2,9 @@
 //
 //   smd generate --model models/smd-default.smdmodel --mesh body.obj
 //                --text "a person walks forward" --frames 60 --seed 1 --out out/walk/
-//   smd generate ... --action jump --sampler ddpm --steps 100 --out out/jump.npz
+//   smd generate ... --action jump --sampler ddpm --steps 100 --out out/jump.glb
 //
-// Output: an OBJ sequence (DIR/frame_000.obj ...) or an .npz (core/export/motion_npz.h),
-// in world space with the root rotation and translation re-applied, and the feet put on
+// Output: a .glb, an .npz or an OBJ sequence (core/export/motion_export.h), in world space with the root rotation and translation re-applied, and the feet put on
 // the ground and held still at their contacts (FinishedMeshMotion in
 // core/model/motion_generator.h).
 #include <ATen/Parallel.h>
@@ -17,9 +16,8 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "core/export/motion_npz.h"
+#include "core/export/motion_export.h"
 #include "core/geometry/mesh_io.h"
-#include "core/geometry/obj_sequence.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "core/util/device.h"
@@ -46,7 +44,7 @@ struct GenerateArgs {
 };
 
 absl::Status RunGenerate(const GenerateArgs& args) {
-  if (args.out.empty()) return absl::InvalidArgumentError("--out DIR/ or FILE.npz is required");
+  if (args.out.empty()) return absl::InvalidArgumentError(absl::StrCat("--out is required: ", kMotionOutputHelp));
   if (args.text.empty() == args.action.empty()) {
     return absl::InvalidArgumentError("give exactly one of --text and --action");
   }
@@ -87,11 +85,7 @@ absl::Status RunGenerate(const GenerateArgs& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  if (absl::EndsWith(args.out, ".npz")) {
-    SMD_RETURN_IF_ERROR(WriteMotionNpz(motion, args.out));
-  } else {
-    SMD_RETURN_IF_ERROR(WriteObjSequence(motion.vertices, motion.faces, args.out).status());
-  }
+  SMD_RETURN_IF_ERROR(WriteMotion(motion, args.out));
   std::printf("generated %d frames at %.0f fps (%s-%d, guidance %.2f/%.2f, seed %llu) in %.2f s -> %s\n",
               motion.num_frames(), motion.fps, args.sampler.c_str(), args.steps,
               args.guidance_dynamic, args.guidance_shape,
@@ -116,7 +110,7 @@ void AddGenerateCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d, text/action guidance")->capture_default_str();
   cmd->add_option("--guidance-shape", args->guidance_shape, "s_s, shape guidance")->capture_default_str();
   cmd->add_option("--k-prime", args->k_prime, "decode with only the first k' coefficients (level of detail)");
-  cmd->add_option("--out", args->out, "DIR/ for an OBJ sequence, or FILE.npz")->required();
+  cmd->add_option("--out", args->out, kMotionOutputHelp)->required();
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
   cmd->callback([args, exit_code] { ReportStatus(RunGenerate(*args), exit_code); });
 }
