@@ -35,6 +35,7 @@ find_library(LAPACKE_LIBRARY lapacke REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(server)
+add_subdirectory(client)
 add_subdirectory(tools)
 
 if(SMD_BUILD_TESTS)

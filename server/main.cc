@@ -223,6 +223,9 @@ int main(int argc, char** argv) {
     spdlog::error("could not listen on {}", absl::GetFlag(FLAGS_address));
     return 1;
   }
+  // The whole server ("") is SERVING by default; the API's service is named too, so
+  // probes can ask for it (SetServingStatus(false) on drain covers both).
+  server->GetHealthCheckService()->SetServingStatus(smd::v1::MotionService::service_full_name(), true);
   const std::string address = absl::GetFlag(FLAGS_address);
   std::printf("smd-server listening on %s port %d\n", address.c_str(), port);
   std::fflush(stdout);

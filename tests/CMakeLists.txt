@@ -13,11 +13,17 @@ foreach(layer_dir ${SMD_TEST_LAYERS})
   endif()
   add_executable(smd_${layer}_tests ${layer_sources})
   target_link_libraries(smd_${layer}_tests PRIVATE smd_core GTest::gtest GTest::gtest_main GTest::gmock)
-  if(layer STREQUAL "server")
-    # Integration tests: a real smd-server process, called through the generated stubs.
+  if(layer STREQUAL "server" OR layer STREQUAL "client")
+    # Integration tests: a real smd-server process, called through the generated stubs
+    # (server) or by the real smd-client binary (client).
     target_link_libraries(smd_${layer}_tests PRIVATE smd_server_lib PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
     target_compile_definitions(smd_${layer}_tests PRIVATE SMD_SERVER_BINARY="$<TARGET_FILE:smd-server>")
     add_dependencies(smd_${layer}_tests smd-server)
+  endif()
+  if(layer STREQUAL "client")
+    target_link_libraries(smd_${layer}_tests PRIVATE smd_client_lib)
+    target_compile_definitions(smd_${layer}_tests PRIVATE SMD_CLIENT_BINARY="$<TARGET_FILE:smd-client>")
+    add_dependencies(smd_${layer}_tests smd-client)
   endif()
   # Tests find ../shared/data through SMD_SHARED_DATA (set here, overridable at run time).
   target_compile_definitions(smd_${layer}_tests PRIVATE

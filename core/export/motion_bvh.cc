@@ -83,9 +83,7 @@ absl::StatusOr<BvhMotion> MotionToBvh(const MeshMotion& m) {
     joint.name = m.joint_names[j];
     joint.parent = j == 0 ? -1 : bvh_index[m.parents[j]];
     joint.offset = kCentimetres * (j == 0 ? Joint(rest_rows, 0, 0) : bone[j]);
-    if (j == 0) {
-      joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
-    }
+    joint.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
     for (BvhChannel c : {BvhChannel::kZrotation, BvhChannel::kXrotation, BvhChannel::kYrotation}) {
       joint.channels.push_back(c);
     }
@@ -109,34 +107,34 @@ absl::StatusOr<BvhMotion> MotionToBvh(const MeshMotion& m) {
   bvh.values.resize(frames, channel);
 
   std::vector<Eigen::Matrix3d> global(joints);
-  std::vector<Eigen::Vector3d> placed(joints);  // the BVH's own reconstructed positions
   for (int f = 0; f < frames; ++f) {
     for (int j = 0; j < joints; ++j) {
       const int parent = m.parents[j];
-      placed[j] = j == 0 ? Joint(m.joints, f, 0) : Eigen::Vector3d(placed[parent] + global[parent] * bone[j]);
+      const Eigen::Vector3d at = Joint(m.joints, f, j);
       const Eigen::Matrix3d parent_global = j == 0 ? Eigen::Matrix3d::Identity() : global[parent];
       const std::vector<int>& kids = children[j];
       if (kids.size() >= 2) {
         std::vector<Eigen::Vector3d> a, b;
         for (int c : kids) {
           a.push_back(bone[c]);
-          b.push_back(Joint(m.joints, f, c) - placed[j]);
+          b.push_back(Joint(m.joints, f, c) - at);
         }
         global[j] = BestRotation(a, b);
       } else if (kids.size() == 1) {
         const Eigen::Vector3d from = parent_global * bone[kids[0]];
-        const Eigen::Vector3d to = Joint(m.joints, f, kids[0]) - placed[j];
+        const Eigen::Vector3d to = Joint(m.joints, f, kids[0]) - at;
         global[j] = Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix() * parent_global;
       } else {
         global[j] = parent_global;
       }
+      // The joint's translation in its parent's frame: exactly where the motion has it
+      // (the root's is its world position).
+      const Eigen::Vector3d translation =
+          j == 0 ? at : Eigen::Vector3d(parent_global.transpose() * (at - Joint(m.joints, f, parent)));
       const Eigen::Matrix3d local = parent_global.transpose() * global[j];
       const Eigen::Vector3d zxy = local.eulerAngles(2, 0, 1) * kDegrees;
-      const BvhJoint& joint = bvh.joints[bvh_index[j]];
-      int col = joint.first_channel;
-      if (j == 0) {
-        for (int c = 0; c < 3; ++c) bvh.values(f, col++) = kCentimetres * placed[0](c);
-      }
+      int col = bvh.joints[bvh_index[j]].first_channel;
+      for (int c = 0; c < 3; ++c) bvh.values(f, col++) = kCentimetres * translation(c);
       for (int c = 0; c < 3; ++c) bvh.values(f, col++) = zxy(c);
     }
   }

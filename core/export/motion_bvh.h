@@ -4,18 +4,18 @@
 //
 //   SMD_RETURN_IF_ERROR(WriteMotionBvh(motion, "walk.bvh"));
 //
-// The skeleton is the body model's (motion.parents, motion.joint_names). Its rest pose is
-// motion.rest_joints (the body's T-pose) when present, else frame 0; each bone's length
-// is its mean over the frames. Units are centimetres, +Y up, the root carries
-// Xposition Yposition Zposition and every joint Zrotation Xrotation Yrotation. Leaves get
-// an End Site 5 cm beyond them along their bone.
-//
-// How rotations are solved, frame by frame from the root down: a joint with two or more
+// The skeleton is the body model's (motion.parents, motion.joint_names). Its rest pose
+// (OFFSETs) is motion.rest_joints (the body's T-pose) when present, else frame 0, with
+// each bone at its mean length over the frames. Units are centimetres, +Y up. Every joint
+// has the channels Xposition Yposition Zposition Zrotation Xrotation Yrotation. The
+// rotations are solved frame by frame from the root down: a joint with two or more
 // children turns so that its rest bones best match the directions to them (Kabsch); a
 // joint with one child swings by the smallest rotation that aims its bone at it (keeping
-// the parent's twist); a leaf keeps its parent's orientation. Each aim is taken from the
-// BVH's own reconstructed joint position, so only bone-length changes (joints regressed
-// from a deforming mesh are not rigid) remain as error, without accumulating down chains.
+// the parent's twist); a leaf keeps its parent's orientation. The positions carry each
+// joint exactly where the motion has it, because a generated mesh is not rigid: its
+// regressed bones change length by up to a few cm between frames. Tools that play only
+// rotations get the rest skeleton's mean bone lengths instead. Leaves get an End Site
+// 5 cm beyond them along their bone.
 #ifndef SMD_CORE_EXPORT_MOTION_BVH_H_
 #define SMD_CORE_EXPORT_MOTION_BVH_H_
 

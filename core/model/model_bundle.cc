@@ -328,7 +328,7 @@ absl::StatusOr<int> FindAction(const ModelBundle& bundle, absl::string_view name
   for (size_t i = 0; i < bundle.action_names.size(); ++i) {
     if (bundle.action_names[i] == name) return static_cast<int>(i);
   }
-  return absl::InvalidArgumentError(absl::StrCat("action: unknown action \"", name,
+  return absl::InvalidArgumentError(absl::StrCat("unknown action \"", name,
                                                  "\"; the model knows ",
                                                  absl::StrJoin(bundle.action_names, ", ")));
 }

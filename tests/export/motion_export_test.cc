@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -167,6 +168,32 @@ TEST(MotionBvh, ReimportedJointsAreWhereTheMotionsAre) {
   }
   std::printf("worst joint distance after a BVH round trip: %.2f mm\n", 1000 * worst);
   EXPECT_LT(worst, 0.01);  // 1 cm
+}
+
+TEST(MotionBvh, RotationsAloneAimEveryBone) {
+  // Tools that play only the rotations (the bones at their rest lengths) still point
+  // every bone where the motion's goes.
+  const MeshMotion& m = Walk();
+  absl::StatusOr<BvhMotion> bvh = MotionToBvh(m);
+  ASSERT_TRUE(bvh.ok()) << bvh.status();
+  BvhMotion rigid = *bvh;
+  for (const BvhJoint& j : rigid.joints) {
+    if (j.parent < 0 || j.end_site) continue;
+    for (int c = 0; c < 3; ++c) rigid.values.col(j.first_channel + c).setConstant(j.offset(c));  // X/Y/Zposition
+  }
+  double worst = 0;
+  for (int f = 0; f < m.num_frames(); ++f) {
+    const std::vector<Eigen::Vector3d> p = BvhGlobalPositions(rigid, f);
+    for (int j = 1; j < m.num_joints(); ++j) {
+      const int a = rigid.FindJoint(m.joint_names[m.parents[j]]), b = rigid.FindJoint(m.joint_names[j]);
+      const Eigen::Vector3d want = (m.joints.block<1, 3>(f, 3 * j) - m.joints.block<1, 3>(f, 3 * m.parents[j]))
+                                       .transpose().cast<double>();
+      const double angle = std::acos(std::clamp((p[b] - p[a]).normalized().dot(want.normalized()), -1.0, 1.0));
+      worst = std::max(worst, angle);
+    }
+  }
+  std::printf("worst bone direction with rotations only: %.2f degrees\n", worst * 180 / M_PI);
+  EXPECT_LT(worst * 180 / M_PI, 5.0);
 }
 
 TEST(MotionBvh, RestPoseIsTheBodysTPose) {

@@ -20,6 +20,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/server/metrics_scrape.h"
 #include "tests/server/motion_call.h"
 #include "tests/server/server_process.h"
 #include "tests/testing/shared_data.h"
@@ -30,6 +31,7 @@ namespace {
 using testing::BundledModel;
 using testing::Call;
 using testing::Result;
+using testing::Scrape;
 using testing::ServerProcess;
 
 std::string FreshDirectory(const std::string& name) {
@@ -58,25 +60,6 @@ std::string TemplateVertices(ServerProcess& server) {
   return body.vertices();
 }
 
-// GET /metrics parsed into {"name{labels}": value}.
-std::map<std::string, double> Scrape(int port) {
-  httplib::Client client("127.0.0.1", port);
-  httplib::Result response = client.Get("/metrics");
-  std::map<std::string, double> values;
-  if (!response || response->status != 200) {
-    ADD_FAILURE() << "GET /metrics on port " << port << " failed";
-    return values;
-  }
-  EXPECT_NE(response->get_header_value("Content-Type").find("text/plain; version=0.0.4"), std::string::npos);
-  std::istringstream lines(response->body);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t space = line.rfind(' ');
-    values[line.substr(0, space)] = std::stod(line.substr(space + 1));
-  }
-  return values;
-}
 
 TEST(Metrics, ValuesMatchTheTrafficSent) {
   ServerProcess server({"--model", BundledModel()});
