@@ -1,0 +1,71 @@
+// The web viewer (web/index.html) in a real headless browser: a motion the bundled model
+// generated is exported to .glb, and web/test/viewer-test.mjs opens it in Debian's
+// chromium through playwright-core, shows two instants and checks the screenshots (the
+// body visible in both, moved between them). Required in CI; skipped elsewhere when
+// chromium or web/node_modules is missing.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/body/body_forward.h"
+#include "core/body/poses.h"
+#include "core/body/procedural_body.h"
+#include "core/export/motion_gltf.h"
+#include "core/model/model_bundle.h"
+#include "core/model/motion_generator.h"
+
+namespace smd {
+namespace {
+
+TEST(WebViewer, PlaysAGeneratedGlbInChromium) {
+  const std::string web = std::string(SMD_SOURCE_DIR) + "/web";
+  const std::string chromium = "/usr/bin/chromium";
+  for (const std::string& needed : {web + "/node_modules/three", web + "/node_modules/playwright-core", chromium}) {
+    if (std::filesystem::exists(needed)) continue;
+    if (std::getenv("CI") != nullptr) FAIL() << needed << " is missing (scripts/install-deps.sh installs it)";
+    GTEST_SKIP() << needed << " is missing (run scripts/install-deps.sh)";
+  }
+  std::string dir = (std::filesystem::temp_directory_path() / "smd_web_XXXXXX").string();
+  ASSERT_NE(mkdtemp(dir.data()), nullptr);
+
+  absl::StatusOr<ModelBundle> bundle =
+      LoadModelBundle(std::string(SMD_SOURCE_DIR) + "/models/smd-default.smdmodel", torch::kCPU);
+  ASSERT_TRUE(bundle.ok()) << bundle.status();
+  const BodyModel body = *BuildProceduralBody();
+  const BodyModelTensors tensors = *BodyModelTensors::Create(body, c10::Device(c10::kCPU));
+  MotionGenerator gen(&*bundle);
+  GenerateOptions options;
+  options.frames = 40;
+  options.seed = 11;
+  options.sampler.steps = 10;
+  const Vertices target = *PoseVertices(tensors, RandomShape(body, 5), TPose(body.num_joints()));
+  const torch::Tensor x0 =
+      *gen.Generate(*gen.TextEmbedding("a person walks forward"), *gen.ShapeEmbedding(target), options);
+  absl::StatusOr<MeshMotion> motion = FinishedMeshMotion(*bundle, x0);
+  ASSERT_TRUE(motion.ok()) << motion.status();
+  const std::string glb = dir + "/walk.glb";
+  ASSERT_TRUE(WriteMotionGlb(*motion, glb).ok());
+
+  const std::string report = dir + "/report.json";
+  const std::string command = absl::StrCat("node ", web, "/test/viewer-test.mjs ", glb, " ", dir, " ", chromium,
+                                           " > ", report, " 2>&1");
+  const int status = std::system(command.c_str());
+  std::ifstream in(report);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::printf("%s\nscreenshots in %s\n", text.c_str(), dir.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/viewer-start.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/viewer-middle.png"));
+}
+
+}  // namespace
+}  // namespace smd
