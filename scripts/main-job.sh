@@ -9,8 +9,11 @@
 #   6. with the bundled default model (models/smd-default.smdmodel), generate "a person
 #      walks forward" for the random body of step 2, as an OBJ sequence and an .npz;
 #   7. serve that model with smd-server, call it from an independent gRPC client (Python
-#      stubs generated from proto/: health, reflection, 4 concurrent generations), read
-#      its Prometheus metrics, and stop it with SIGTERM (graceful drain, exit 0).
+#      stubs generated from proto/: health, reflection, 4 concurrent generations);
+#   8. with smd-client: check health, generate "a person walks forward" for the random
+#      body into out/walk.glb (checked by the Khronos glTF validator) and load the server
+#      with a short bench; read its Prometheus metrics, stop it with SIGTERM (graceful
+#      drain, exit 0) and print how to watch walk.glb in the web viewer.
 #
 #   scripts/main-job.sh            (outputs land in ./out)
 set -euo pipefail
@@ -44,6 +47,15 @@ echo "$metrics_line"
 echo "$listening_line"
 /usr/bin/python3 tests/server/python/independent_client.py --address "127.0.0.1:${listening_line##* }" \
   --proto-dir proto --work-dir out/python-client --concurrency 4
+
+# 8. smd-client: health, a motion as glTF for the random body, a short load test.
+client="${SMD_BUILD_DIR:-build}/client/smd-client"
+server_address="127.0.0.1:${listening_line##* }"
+"$client" health --server "$server_address"
+"$client" generate --server "$server_address" --mesh out/body-random.obj \
+  --text "a person walks forward" --seconds 4 --seed 1 --out out/walk.glb
+node web/validate-gltf.mjs out/walk.glb
+"$client" bench --server "$server_address" --concurrency 4 --requests 8 --frames 40 --steps 20
 /usr/bin/python3 - "${metrics_line##* }" <<'PY'
 import sys, urllib.request
 text = urllib.request.urlopen("http://127.0.0.1:%s/metrics" % sys.argv[1]).read().decode()
@@ -64,5 +76,11 @@ main job done. Outputs in out/:
   clip-demo/frame_*.obj    one motion of that dataset as an OBJ sequence
   walk/frame_*.obj         the bundled model's "a person walks forward" on the random body
   jumping-jacks.npz        jumping jacks on the same body (vertices, joints, root, faces)
-  smd-server.log           the server's log of the 4 generations it served
+  smd-server.log           the server's log of what it served
+  walk.glb                 smd-client's "a person walks forward" on the random body (glTF)
+
+Watch walk.glb in the viewer (three.js; ES modules need HTTP, not file://):
+  python3 -m http.server 8000      # in the repository root
+  open http://localhost:8000/web/?url=/out/walk.glb
+or drop the file on https://gltf-viewer.donmccurdy.com/ or into Blender (File > Import > glTF).
 DONE
