@@ -22,6 +22,7 @@
 #include "tests/server/metrics_scrape.h"
 #include "tests/server/motion_call.h"
 #include "tests/server/server_process.h"
+#include "tests/server/test_certificates.h"
 
 namespace smd {
 namespace {
@@ -190,6 +191,30 @@ TEST(SmdClient, TokensAreSentAndTheirAbsenceExplained) {
   // Health stays open for probes.
   EXPECT_EQ(RunClient({"health", "--server", guarded.address()}).exit_code, 0);
   EXPECT_EQ(guarded.Terminate(), 0);
+}
+
+TEST(SmdClient, MutualTls) {
+  const testing::Certificates c = testing::MakeCertificates();
+  ASSERT_TRUE(c.ok) << c.log();
+  ServerProcess server({"--model", BundledModel(), "--tls_cert", c.dir + "/server.pem", "--tls_key",
+                        c.dir + "/server.key", "--tls_client_ca", c.dir + "/ca.pem"});
+  ASSERT_TRUE(server.Start()) << server.error();
+  const std::vector<std::string> tls = {"--tls-ca", c.dir + "/ca.pem", "--tls-cert", c.dir + "/client.pem",
+                                        "--tls-key", c.dir + "/client.key"};
+  std::vector<std::string> args = {"generate", "--server", server.address(), "--action", "wave", "--frames", "16",
+                                   "--steps", "3", "--out", TempDirectory() + "/tls.npz"};
+  args.insert(args.end(), tls.begin(), tls.end());
+  ClientRun r = RunClient(args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // Without a client certificate, or in plaintext, the server does not answer.
+  r = RunClient({"info", "--server", server.address(), "--tls-ca", c.dir + "/ca.pem", "--deadline", "10"});
+  EXPECT_GE(r.exit_code, 10) << r.err;
+  r = RunClient({"info", "--server", server.address(), "--deadline", "10"});
+  EXPECT_GE(r.exit_code, 10) << r.err;
+  r = RunClient({"info", "--server", server.address(), "--tls-cert", c.dir + "/client.pem"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--tls-cert and --tls-key go together"), std::string::npos) << r.err;
+  EXPECT_EQ(server.Terminate(), 0);
 }
 
 TEST(SmdClient, InfoAndHealth) {

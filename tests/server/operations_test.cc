@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/server/metrics_scrape.h"
+#include "tests/server/test_certificates.h"
 #include "tests/server/motion_call.h"
 #include "tests/server/server_process.h"
 #include "tests/testing/shared_data.h"
@@ -31,6 +32,8 @@ namespace {
 using testing::BundledModel;
 using testing::Call;
 using testing::Result;
+using testing::Certificates;
+using testing::MakeCertificates;
 using testing::Scrape;
 using testing::ServerProcess;
 
@@ -230,29 +233,6 @@ TEST(Metrics, ScrapedByARealPrometheus) {
   EXPECT_GT(std::stod(p50[0]["value"][1].get<std::string>()), 0);
 }
 
-// A throwaway CA, a server certificate for 127.0.0.1/localhost and a client certificate.
-struct Certificates {
-  std::string dir;
-  bool ok = false;
-  std::string ca() const { return ReadText(dir + "/ca.pem"); }
-};
-
-Certificates MakeCertificates() {
-  Certificates c{FreshDirectory("tls")};
-  WriteText(c.dir + "/server.ext", "subjectAltName=DNS:localhost,IP:127.0.0.1\n");
-  WriteText(c.dir + "/client.ext", "extendedKeyUsage=clientAuth\n");
-  const std::string script =
-      "cd '" + c.dir + "' && "
-      "openssl req -x509 -newkey rsa:2048 -nodes -keyout ca.key -out ca.pem -days 2 -subj /CN=smd-test-ca && "
-      "openssl req -newkey rsa:2048 -nodes -keyout server.key -out server.csr -subj /CN=localhost && "
-      "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out server.pem "
-      "-days 2 -extfile server.ext && "
-      "openssl req -newkey rsa:2048 -nodes -keyout client.key -out client.csr -subj /CN=smd-test-client && "
-      "openssl x509 -req -in client.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out client.pem "
-      "-days 2 -extfile client.ext";
-  c.ok = std::system(("(" + script + ") > '" + c.dir + "/openssl.log' 2>&1").c_str()) == 0;
-  return c;
-}
 
 grpc::Status ModelInfo(const std::shared_ptr<grpc::Channel>& channel, const std::string& token = "") {
   auto stub = v1::MotionService::NewStub(channel);
