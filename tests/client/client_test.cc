@@ -23,6 +23,7 @@
 #include "tests/server/motion_call.h"
 #include "tests/server/server_process.h"
 #include "tests/server/test_certificates.h"
+#include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
@@ -32,11 +33,7 @@ using testing::Scrape;
 using testing::ServerProcess;
 
 std::string TempDirectory() {
-  static const std::string dir = [] {
-    std::string pattern = (std::filesystem::temp_directory_path() / "smd_client_XXXXXX").string();
-    EXPECT_NE(mkdtemp(pattern.data()), nullptr);
-    return pattern;
-  }();
+  static const std::string dir = testing::MakeTempDirectory("smd_client");
   return dir;
 }
 

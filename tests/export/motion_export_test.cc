@@ -16,52 +16,30 @@
 #include <torch/torch.h>
 
 #include "absl/strings/str_cat.h"
-#include "core/body/body_forward.h"
-#include "core/body/poses.h"
-#include "core/body/procedural_body.h"
 #include "core/export/motion_bvh.h"
 #include "core/export/motion_export.h"
 #include "core/export/motion_gltf.h"
 #include "core/export/motion_npz.h"
 #include "core/geometry/obj_io.h"
-#include "core/model/model_bundle.h"
-#include "core/model/motion_generator.h"
 #include "core/motion/bvh.h"
 #include "core/motion/bvh_writer.h"
+#include "tests/testing/bundled_walk.h"
+#include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
 
-// A directory of this test process's own (tests run in parallel).
 std::string TempDirectory() {
-  static const std::string dir = [] {
-    std::string pattern = (std::filesystem::temp_directory_path() / "smd_export_XXXXXX").string();
-    const char* made = mkdtemp(pattern.data());
-    EXPECT_NE(made, nullptr);
-    return pattern;
-  }();
+  static const std::string dir = testing::MakeTempDirectory("smd_export");
   return dir;
 }
 
 // "a person walks forward" for a new body, as smd generate finishes it: 40 frames.
 const MeshMotion& Walk() {
   static const MeshMotion* motion = [] {
-    absl::StatusOr<ModelBundle> bundle =
-        LoadModelBundle(std::string(SMD_SOURCE_DIR) + "/models/smd-default.smdmodel", torch::kCPU);
-    EXPECT_TRUE(bundle.ok()) << bundle.status();
-    const BodyModel body = *BuildProceduralBody();
-    const BodyModelTensors tensors = *BodyModelTensors::Create(body, c10::Device(c10::kCPU));
-    const Vertices target = *PoseVertices(tensors, RandomShape(body, 77), TPose(body.num_joints()));
-    MotionGenerator gen(&*bundle);
-    GenerateOptions options;
-    options.frames = 40;
-    options.seed = 5;
-    options.sampler.steps = 10;
-    const torch::Tensor x0 =
-        *gen.Generate(*gen.TextEmbedding("a person walks forward"), *gen.ShapeEmbedding(target), options);
-    absl::StatusOr<MeshMotion> m = FinishedMeshMotion(*bundle, x0);
+    absl::StatusOr<MeshMotion> m = testing::BundledWalk({});
     EXPECT_TRUE(m.ok()) << m.status();
-    return new MeshMotion(*std::move(m));
+    return new MeshMotion(m.ok() ? *std::move(m) : MeshMotion{});
   }();
   return *motion;
 }

@@ -12,15 +12,11 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
 
 #include "absl/strings/str_cat.h"
-#include "core/body/body_forward.h"
-#include "core/body/poses.h"
-#include "core/body/procedural_body.h"
 #include "core/export/motion_gltf.h"
-#include "core/model/model_bundle.h"
-#include "core/model/motion_generator.h"
+#include "tests/testing/bundled_walk.h"
+#include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
@@ -33,23 +29,11 @@ TEST(WebViewer, PlaysAGeneratedGlbInChromium) {
     if (std::getenv("CI") != nullptr) FAIL() << needed << " is missing (scripts/install-deps.sh installs it)";
     GTEST_SKIP() << needed << " is missing (run scripts/install-deps.sh)";
   }
-  std::string dir = (std::filesystem::temp_directory_path() / "smd_web_XXXXXX").string();
-  ASSERT_NE(mkdtemp(dir.data()), nullptr);
-
-  absl::StatusOr<ModelBundle> bundle =
-      LoadModelBundle(std::string(SMD_SOURCE_DIR) + "/models/smd-default.smdmodel", torch::kCPU);
-  ASSERT_TRUE(bundle.ok()) << bundle.status();
-  const BodyModel body = *BuildProceduralBody();
-  const BodyModelTensors tensors = *BodyModelTensors::Create(body, c10::Device(c10::kCPU));
-  MotionGenerator gen(&*bundle);
-  GenerateOptions options;
-  options.frames = 40;
-  options.seed = 11;
-  options.sampler.steps = 10;
-  const Vertices target = *PoseVertices(tensors, RandomShape(body, 5), TPose(body.num_joints()));
-  const torch::Tensor x0 =
-      *gen.Generate(*gen.TextEmbedding("a person walks forward"), *gen.ShapeEmbedding(target), options);
-  absl::StatusOr<MeshMotion> motion = FinishedMeshMotion(*bundle, x0);
+  const std::string dir = testing::MakeTempDirectory("smd_web");
+  testing::WalkSpec spec;
+  spec.seed = 11;
+  spec.shape_seed = 5;
+  absl::StatusOr<MeshMotion> motion = testing::BundledWalk(spec);
   ASSERT_TRUE(motion.ok()) << motion.status();
   const std::string glb = dir + "/walk.glb";
   ASSERT_TRUE(WriteMotionGlb(*motion, glb).ok());
