@@ -53,7 +53,10 @@ absl::StatusOr<Connection> Connection::Create(const ConnectionOptions& options) 
   }
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(-1);  // the server sizes its chunks (ModelInfo.max_message_bytes)
-  args.SetServiceConfigJSON(R"({"loadBalancingConfig": [{"round_robin": {}}]})");
+  args.SetServiceConfigJSON(kServiceConfig);
+  // A replica that went away is tried again within 5 s (gRPC's default backoff grows to
+  // 120 s), so a restarted one rejoins the rotation quickly.
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 5000);
   c.channel_ = grpc::CreateCustomChannel(Target(options.server), credentials, args);
   return c;
 }

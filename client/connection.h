@@ -28,7 +28,27 @@ struct ConnectionOptions {
   std::string tls_key;
   std::string token_file;    // the bearer token, read once (surrounding whitespace dropped)
   double deadline_seconds = 0;  // per call; 0: none
+  // How often a GenerateMotion that failed UNAVAILABLE is sent again (kRetryPolicy).
+  int retries = 3;
 };
+
+// The retry policy, documented for operators (docs/CLIENT.md, docs/DEPLOY.md):
+//  - gRPC itself retries any call that fails UNAVAILABLE before the server answered
+//    (no replica reachable, a connection refused or reset): up to 4 attempts, backoff
+//    0.1 s doubling to 1 s, on whichever replica round-robin picks next (service config).
+//  - A GenerateMotion that fails UNAVAILABLE after the server accepted it (the replica
+//    died mid-call) is sent again whole by RunGenerateMotion, `retries` more times, with
+//    the same seed (the client draws one when the request has none), so the motion is
+//    the one the first attempt would have returned. Generating has no side effects, so
+//    repeating a call is safe. Other codes are never retried.
+inline constexpr char kServiceConfig[] = R"({
+  "loadBalancingConfig": [{"round_robin": {}}],
+  "methodConfig": [{
+    "name": [{"service": "smd.v1.MotionService"}, {"service": "grpc.health.v1.Health"}],
+    "retryPolicy": {"maxAttempts": 4, "initialBackoff": "0.1s", "maxBackoff": "1s",
+                    "backoffMultiplier": 2, "retryableStatusCodes": ["UNAVAILABLE"]}
+  }]
+})";
 
 class Connection {
  public:

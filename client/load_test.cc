@@ -18,6 +18,7 @@ namespace {
 struct CallResult {
   int code = 0;  // gRPC status code, 0 OK
   int frames = 0;
+  int attempts = 1;
   double latency = 0, first_chunk = 0, accepted = 0;
 };
 
@@ -29,6 +30,7 @@ CallResult Call(const Connection& connection, const v1::GenerateMotionRequest& r
     return r;
   }
   r.frames = m->frames;
+  r.attempts = m->attempts;
   r.latency = m->total_seconds;
   r.first_chunk = m->first_chunk_seconds;
   r.accepted = m->accepted_seconds;
@@ -94,6 +96,7 @@ LoadTestReport RunLoadTest(const Connection& connection, const std::vector<v1::G
       continue;
     }
     ++report.ok;
+    if (r.attempts > 1) ++report.retried;
     frames += r.frames;
     latency.push_back(r.latency);
     first_chunk.push_back(r.first_chunk);
@@ -111,7 +114,7 @@ std::string LoadTestReport::Table() const {
   std::string out = mode == "closed" ? absl::StrFormat("closed loop, concurrency %d", concurrency)
                                      : absl::StrFormat("open loop, %.2f calls/s", rate);
   absl::StrAppendFormat(&out, ", %d calls in %.2f s\n", requests, wall_seconds);
-  absl::StrAppendFormat(&out, "  ok %d, errors %d", ok, requests - ok);
+  absl::StrAppendFormat(&out, "  ok %d (%d after a retry), errors %d", ok, retried, requests - ok);
   for (const auto& [code, n] : errors) absl::StrAppendFormat(&out, " (%s %d)", code, n);
   absl::StrAppendFormat(&out, "\n  throughput %.3f calls/s, %.1f frames/s\n", calls_per_second, frames_per_second);
   absl::StrAppendFormat(&out, "  %-12s %9s %9s %9s %9s\n", "seconds", "p50", "p90", "p99", "max");
@@ -126,6 +129,7 @@ std::string LoadTestReport::Json() const {
   nlohmann::json j = {{"mode", mode},
                       {"requests", requests},
                       {"ok", ok},
+                      {"retried", retried},
                       {"errors", errors},
                       {"wall_seconds", wall_seconds},
                       {"calls_per_second", calls_per_second},

@@ -33,6 +33,7 @@ struct LoadTestReport {
   double rate = 0;      // open loop, calls/s asked for
   int requests = 0;     // calls made
   int ok = 0;
+  int retried = 0;  // OK calls that needed more than one attempt (a replica failed mid-call)
   std::map<std::string, int> errors;  // gRPC code name -> calls that ended with it
   double wall_seconds = 0;
   double calls_per_second = 0;   // completed OK calls / wall time

@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_option("--tls-key", connection.tls_key, "its private key (PEM)");
   app.add_option("--token-file", connection.token_file, "file holding the bearer token");
   app.add_option("--deadline", connection.deadline_seconds, "seconds each call may take (default: no limit)");
+  app.add_option("--retries", connection.retries,
+                 "times a generation is sent again when its replica fails mid-call (UNAVAILABLE)")
+      ->capture_default_str();
   int exit_code = 0;
   smd::client::AddGenerateCommand(app, &connection, &exit_code);
   smd::client::AddInfoCommands(app, &connection, &exit_code);

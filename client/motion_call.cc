@@ -1,7 +1,11 @@
 #include "client/motion_call.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cstring>
+#include <mutex>
+#include <random>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "client/call_status.h"
@@ -15,11 +19,9 @@ void Append(const std::string& bytes, std::vector<float>* out) {
   std::memcpy(out->data() + at, bytes.data(), bytes.size() / sizeof(float) * sizeof(float));
 }
 
-}  // namespace
-
-absl::StatusOr<StreamedMotion> RunGenerateMotion(
-    const Connection& connection, const v1::GenerateMotionRequest& request,
-    const std::function<void(const v1::Progress&)>& on_progress) {
+// One attempt.
+absl::StatusOr<StreamedMotion> RunOnce(const Connection& connection, const v1::GenerateMotionRequest& request,
+                                       const std::function<void(const v1::Progress&)>& on_progress) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const auto since_start = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -75,6 +77,30 @@ absl::StatusOr<StreamedMotion> RunGenerateMotion(
                                             m.frames, " arrived"));
   }
   return m;
+}
+
+}  // namespace
+
+absl::StatusOr<StreamedMotion> RunGenerateMotion(
+    const Connection& connection, const v1::GenerateMotionRequest& request,
+    const std::function<void(const v1::Progress&)>& on_progress) {
+  v1::GenerateMotionRequest seeded = request;
+  if (!seeded.has_seed()) {
+    // A retry must ask for the same motion: fix the seed the server would have drawn.
+    static std::mutex mu;
+    static std::mt19937_64 rng(std::random_device{}());
+    std::lock_guard<std::mutex> lock(mu);
+    seeded.set_seed(rng());
+  }
+  const int attempts = 1 + std::max(connection.options().retries, 0);
+  std::chrono::milliseconds backoff(100);
+  for (int attempt = 1;; ++attempt) {
+    absl::StatusOr<StreamedMotion> m = RunOnce(connection, seeded, on_progress);
+    if (m.ok()) m->attempts = attempt;
+    if (m.ok() || m.status().code() != absl::StatusCode::kUnavailable || attempt == attempts) return m;
+    std::this_thread::sleep_for(backoff);
+    backoff = std::min(2 * backoff, std::chrono::milliseconds(1000));
+  }
 }
 
 }  // namespace smd::client

@@ -24,12 +24,14 @@ struct StreamedMotion {
   // Seconds from the start of the call to Accepted, to the first MotionChunk, and to the
   // end of the stream.
   double accepted_seconds = 0, first_chunk_seconds = 0, total_seconds = 0;
+  int attempts = 1;  // calls made: more than 1 when a replica failed mid-call
 };
 
-// Runs `request` (float32 vertices; the server's default otherwise). `on_progress`, if
-// set, sees every Progress message. Errors: the call's status through FromCall, or
-// INTERNAL when the stream breaks its contract (chunks out of order, no Done, the wrong
-// number of frames).
+// Runs `request` (float32 vertices; the server's default otherwise), sent again on
+// UNAVAILABLE as kRetryPolicy says (client/connection.h); the times are those of the
+// last attempt. `on_progress`, if set, sees every Progress message. Errors: the last
+// call's status through FromCall, or INTERNAL when the stream breaks its contract
+// (chunks out of order, no Done, the wrong number of frames).
 absl::StatusOr<StreamedMotion> RunGenerateMotion(
     const Connection& connection, const v1::GenerateMotionRequest& request,
     const std::function<void(const v1::Progress&)>& on_progress = nullptr);

@@ -129,6 +129,15 @@ class ServerProcess {
     return -1;
   }
 
+  // SIGKILL, as a crash or an evicted pod: no drain.
+  void Kill() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+  int port() const { return port_; }
   const std::string& error() const { return error_; }
 
  private:
