@@ -20,10 +20,15 @@
 #   prometheus     - a real Prometheus scrapes smd-server in the integration tests
 #   python3-grpcio - an independent gRPC client (Python stubs generated from the .proto)
 #   chromium       - the viewer test drives a real headless browser (playwright-core)
-#   node + npm     - web/: three.js for the viewer, the Khronos glTF validator, playwright-core
+#   node + npm     - web/: three.js for the viewer, the Khronos glTF validator, playwright-core,
+#                    the Kubernetes schema validator
+#   kubectl        - renders deploy/k8s overlays offline in the tests
+#
+# SMD_DEPS=build installs only what building the binaries needs (the container image's
+# builder stage, Dockerfile): no test tools, browser or Node packages.
 set -euo pipefail
 
-packages=(
+build_packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates ccache
   libtorch-dev
   libopenblas0-pthread libopenblas-dev
@@ -32,10 +37,14 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev zlib1g-dev libtinygltf-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
-  libcpp-httplib-dev openssl
-  prometheus python3-grpcio python3-protobuf
+  libcpp-httplib-dev
+)
+test_packages=(
+  openssl prometheus python3-grpcio python3-protobuf
   chromium
 )
+packages=("${build_packages[@]}")
+if [ "${SMD_DEPS:-all}" != "build" ]; then packages+=("${test_packages[@]}"); fi
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -66,12 +75,20 @@ if [ -e "$arch_dir/openblas-pthread/libblas.so.3" ]; then
     "$arch_dir/openblas-pthread/liblapack.so.3" >/dev/null
 fi
 
+if [ "${SMD_DEPS:-all}" = "build" ]; then exit 0; fi
+
 # Node.js for web/ (any packaged Node >= 18; a nodesource build also brings npm), then the
 # npm packages pinned by web/package-lock.json.
 if ! command -v npm >/dev/null 2>&1; then
   echo "install-deps: installing nodejs npm"
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+# kubectl renders the Kubernetes overlays offline (kubectl kustomize) in the tests. Any
+# kubectl will do; Debian's is kubernetes-client.
+if ! command -v kubectl >/dev/null 2>&1; then
+  echo "install-deps: installing kubernetes-client (kubectl)"
+  $SUDO apt-get install -y -qq --no-install-recommends kubernetes-client
 fi
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [ ! -d "$repo_root/web/node_modules" ] || \
