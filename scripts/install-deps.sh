@@ -20,6 +20,8 @@
 #   prometheus     - a real Prometheus scrapes smd-server in the integration tests
 #   python3-grpcio - an independent gRPC client (Python stubs generated from the .proto)
 #   chromium       - the viewer test drives a real headless browser (playwright-core)
+#   podman ...     - the container test builds and runs the Dockerfile's image and the
+#                    Compose stack (no Docker engine here; ../shared/docs/CONTAINERS.md)
 #   node + npm     - web/: three.js for the viewer, the Khronos glTF validator, playwright-core,
 #                    the Kubernetes schema validator
 #   kubectl        - renders deploy/k8s overlays offline in the tests
@@ -42,6 +44,7 @@ build_packages=(
 test_packages=(
   openssl prometheus python3-grpcio python3-protobuf
   chromium
+  podman runc debootstrap podman-compose
 )
 packages=("${build_packages[@]}")
 if [ "${SMD_DEPS:-all}" != "build" ]; then packages+=("${test_packages[@]}"); fi
