@@ -34,12 +34,14 @@ RUN if [ -n "$LIBTORCH_URL" ]; then \
 COPY . /src
 WORKDIR /src
 ENV CCACHE_DIR=/ccache CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1
+# Build inside /src (as the host builds inside its checkout), so that ccache's keys,
+# relative to CCACHE_BASEDIR, are the same as the host's and its objects are reused.
 RUN prefix=""; if [ -d /opt/libtorch ]; then prefix="-DCMAKE_PREFIX_PATH=/opt/libtorch"; fi && \
-    cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSMD_BUILD_TESTS=OFF \
+    cmake -S . -B /src/build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSMD_BUILD_TESTS=OFF \
       -DSMD_BUILD_BENCH=OFF $prefix && \
-    cmake --build /build --target smd-server smd-client smd && \
+    cmake --build /src/build --target smd-server smd-client smd && \
     mkdir -p /out/bin /out/lib /out/models && \
-    cp /build/server/smd-server /build/client/smd-client /build/tools/smd /out/bin/ && \
+    cp build/server/smd-server build/client/smd-client build/tools/smd /out/bin/ && \
     strip --strip-debug /out/bin/* && \
     cp models/smd-default.smdmodel /out/models/ && \
     ldd /out/bin/* | awk '$2 == "=>" && $3 ~ /^\// {print $3}' | sort -u | \
