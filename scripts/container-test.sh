@@ -8,9 +8,15 @@
 # packaged in Debian, so it is not started here.
 #
 #   scripts/container-test.sh          (needs podman, runc, debootstrap, podman-compose)
-# Exit status 0 when every check passes; 77 (skipped) without podman unless CI=true.
+# Exit status 0 when every check passes; 77 (skipped) as a CTest test unless
+# SMD_CONTAINER_TESTS=1, or without podman: compiling inside the image takes about an hour
+# on 2 cores when ccache has nothing for it, too long for every CI run (docs/DEPLOY.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ -n "${SMD_UNDER_CTEST:-}" ] && [ "${SMD_CONTAINER_TESTS:-0}" != "1" ]; then
+  echo "container-test: skipped (set SMD_CONTAINER_TESTS=1 to build and run the image)"
+  exit 77
+fi
 if ! command -v podman >/dev/null || ! command -v podman-compose >/dev/null; then
   echo "container-test: podman or podman-compose missing (scripts/install-deps.sh installs them)"
   [ "${CI:-}" = "true" ] && exit 1
