@@ -71,7 +71,8 @@ TEST(Manifests, ProbesGraceAndScalingMatchTheServer) {
   for (const char* probe : {"startupProbe:", "readinessProbe:", "livenessProbe:"}) {
     const size_t at = cpu.find(probe);
     ASSERT_NE(at, std::string::npos) << probe;
-    EXPECT_NE(cpu.substr(at, 160).find("grpc:\n            port: 50051"), std::string::npos) << cpu.substr(at, 160);
+    // Indentation-insensitive: kubectl's bundled kustomize versions format lists differently.
+    EXPECT_TRUE(std::regex_search(cpu.substr(at, 200), std::regex("grpc:\\s*\\n\\s*port: 50051"))) << cpu.substr(at, 200);
   }
   // The grace period covers the preStop pause plus the server's drain.
   std::smatch grace, drain;
