@@ -9,8 +9,10 @@
 //   {"text": "a person waves", "mesh": "bodies/tall.obj"}
 // Keys: text | action, mesh | shape, frames | seconds, seed, sampler, steps,
 // guidance_dynamic, guidance_shape. Without --mix, the motion flags give a one-item mix.
+#include <algorithm>
 #include <cstdio>
-#include <fstream>
+#include <iterator>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
