@@ -8,6 +8,7 @@
 # packaged in Debian, so it is not started here.
 #
 #   scripts/container-test.sh          (needs podman, runc, debootstrap, podman-compose)
+#   SMD_CONTAINER_IMAGE=smd:latest scripts/container-test.sh    (an image already built)
 # Exit status 0 when every check passes; 77 (skipped) as a CTest test unless
 # SMD_CONTAINER_TESTS=1, or without podman: compiling inside the image takes about an hour
 # on 2 cores when ccache has nothing for it, too long for every CI run (docs/DEPLOY.md).
@@ -24,14 +25,14 @@ if ! command -v podman >/dev/null || ! command -v podman-compose >/dev/null; the
 fi
 source scripts/podman-env.sh
 client="${SMD_BUILD_DIR:-build}/client/smd-client"
-tag="smd:ci"
+tag="${SMD_CONTAINER_IMAGE:-smd:ci}"
 work="$(mktemp -d)"
 name="smd-ci-$$"
 project="smdci$$"
 free_port() { /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
 cleanup() {
   $PODMAN rm -f "$name" >/dev/null 2>&1 || true
-  (cd deploy/compose && podman-compose -p "$project" -f compose.yaml down >/dev/null 2>&1) || true
+  for service in smd prometheus load; do $PODMAN rm -f "${project}_${service}_1" >/dev/null 2>&1 || true; done
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -45,7 +46,7 @@ wait_healthy() {  # address, seconds
 }
 
 echo "== image"
-scripts/container-image.sh "$tag"
+if [ -z "${SMD_CONTAINER_IMAGE:-}" ]; then scripts/container-image.sh "$tag"; fi
 
 echo "== server container"
 grpc=$(free_port); metrics=$(free_port)
@@ -55,24 +56,42 @@ wait_healthy "127.0.0.1:$grpc" 180 || { $PODMAN logs "$name" | tail -20; fail "t
 # The image's HEALTHCHECK runs smd-client health inside the container; it uses the
 # default port, so check it against the container's own command line instead.
 $PODMAN exec "$name" smd-client health --server "127.0.0.1:$grpc" || fail "smd-client health inside the container"
-[ "$($PODMAN inspect --format '{{.Config.User}}' "$tag")" = "10001" ] || fail "the image does not run as user 10001"
-$PODMAN inspect --format '{{json .Config.Healthcheck}}' "$tag" | grep -q 'smd-client' || fail "no HEALTHCHECK in the image"
+[ "$($PODMAN image inspect --format '{{.Config.User}}' "$tag")" = "10001" ] || fail "the image does not run as user 10001"
+$PODMAN image inspect --format '{{json .HealthCheck}}' "$tag" | grep -q 'smd-client' || fail "no HEALTHCHECK in the image"
 "$client" generate --server "127.0.0.1:$grpc" --text "a person walks forward" --frames 20 --steps 5 \
   --seed 1 --out "$work/walk.glb"
 [ -s "$work/walk.glb" ] || fail "no motion from the container"
-/usr/bin/python3 -c 'import sys, urllib.request; print(urllib.request.urlopen(sys.argv[1]).read().decode())' \
-  "http://127.0.0.1:$metrics/metrics" | grep -q 'smd_requests_total{code="OK"} 1' || fail "/metrics"
+scrape=$(/usr/bin/python3 -c 'import sys, urllib.request; print(urllib.request.urlopen(sys.argv[1]).read().decode())' \
+  "http://127.0.0.1:$metrics/metrics")
+grep -q 'smd_requests_total{code="OK"} 1' <<<"$scrape" || fail "/metrics"
 $PODMAN rm -f "$name" >/dev/null
 
+# Debian's podman-compose 1.0.3 adds a project network (--net, --network-alias) even to
+# services with network_mode: host, which podman refuses; newer podman-compose and docker
+# compose run the file as it is. So the stack is started from the podman commands
+# podman-compose would run (--dry-run), without those two options.
+# (The dry run lists a service more than once, and its dependencies too: one command per
+# service asked for.)
+compose_up() {
+  local plan
+  plan=$(cd deploy/compose && podman-compose -p "$project" --dry-run -f compose.yaml up -d "$@" 2>/dev/null)
+  for service in "$@"; do
+    command=$(grep '^podman run ' <<<"$plan" | grep -m1 -- "com.docker.compose.service=$service " |
+              sed -E 's/ --net [^ ]+ --network-alias [^ ]+//; s/--entrypoint \["([^"]+)"\]/--entrypoint \1/')
+    [ -n "$command" ] || fail "podman-compose planned nothing for $service"
+    eval "$command" >/dev/null || fail "$command"
+  done
+}
+
 echo "== compose stack"
-export SMD_IMAGE="localhost/$tag" SMD_GRPC_PORT=$(free_port) SMD_METRICS_PORT=$(free_port) \
+export SMD_IMAGE="$tag" SMD_GRPC_PORT=$(free_port) SMD_METRICS_PORT=$(free_port) \
   SMD_PROMETHEUS_PORT=$(free_port) SMD_LOAD_RATE=2 SMD_LOAD_REQUESTS=80
 (cd deploy/compose &&
    podman-compose -p "$project" --podman-build-args "--pull=never --network=host --format docker" \
-     -f compose.yaml build prometheus &&
-   podman-compose -p "$project" -f compose.yaml up -d smd prometheus)
+     -f compose.yaml build prometheus)
+compose_up smd prometheus
 wait_healthy "127.0.0.1:$SMD_GRPC_PORT" 180 || fail "the compose smd service never became SERVING"
-(cd deploy/compose && podman-compose -p "$project" -f compose.yaml up -d load)
+compose_up load
 sleep 25  # load running, several scrapes
 /usr/bin/python3 - "$SMD_PROMETHEUS_PORT" deploy/compose/grafana/dashboards/smd.json <<'PY'
 import json, sys, time, urllib.parse, urllib.request

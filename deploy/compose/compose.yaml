@@ -34,7 +34,7 @@ services:
   load:
     image: ${SMD_IMAGE:-smd:latest}
     network_mode: host
-    entrypoint: ["smd-client"]
+    entrypoint: smd-client
     command: ["bench", "--server", "127.0.0.1:${SMD_GRPC_PORT:-50051}", "--rate", "${SMD_LOAD_RATE:-1}",
               "--requests", "${SMD_LOAD_REQUESTS:-60}", "--frames", "40", "--steps", "10"]
     depends_on: [smd]
