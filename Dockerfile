@@ -33,7 +33,7 @@ RUN if [ -n "$LIBTORCH_URL" ]; then \
     fi
 COPY . /src
 WORKDIR /src
-ENV CCACHE_DIR=/ccache CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1
+ENV CCACHE_DIR=/ccache CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 CCACHE_COMPILERCHECK=content
 # Build inside /src (as the host builds inside its checkout), so that ccache's keys,
 # relative to CCACHE_BASEDIR, are the same as the host's and its objects are reused.
 RUN prefix=""; if [ -d /opt/libtorch ]; then prefix="-DCMAKE_PREFIX_PATH=/opt/libtorch"; fi && \

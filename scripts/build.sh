@@ -6,7 +6,9 @@ cd "$(dirname "$0")/.."
 build_dir="${SMD_BUILD_DIR:-build}"
 # Paths relative to the checkout in ccache's keys, so the container image build (sources
 # at /src, scripts/container-image.sh) reuses the objects compiled here.
-export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}"
+# The compiler is identified by its content, not its mtime, which differs in the image.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-1}" \
+  CCACHE_COMPILERCHECK="${CCACHE_COMPILERCHECK:-content}"
 jobs="${SMD_JOBS:-$(nproc)}"
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
 cmake --build "$build_dir" -j "$jobs"
