@@ -204,28 +204,38 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
   // the height, under the same per-frame limits, to where the leg joints accelerate least
   // (a C1 height still made the knees snap at heel strike, see pelvis_height.h).
   const int r = std::max(1, static_cast<int>(std::lround(0.05f * in.fps)));
+  // What each frame's pose is built from, all but the pelvis height: computed once, as
+  // the height fit below poses every frame's legs many times.
+  struct GaitFrame {
+    float ratio, cycle, mid, heading, yaw_osc;
+    Eigen::Quaternionf root;  // heading, pelvis rotation against the swinging leg, lean
+    Eigen::Vector3f pelvis;   // y: 0, the height is chosen later
+    FootTarget feet[2];
+  };
+  std::vector<GaitFrame> frames(in.frames);
   std::vector<float> height(in.frames), preferred_height(in.frames);
   for (int f = 0; f < in.frames; ++f) {
     const float t = in.time(f);
-    const float ratio = path.SpeedRatio(t);
+    GaitFrame& g = frames[f];
+    g.ratio = path.SpeedRatio(t);
     const float phase = planner.FootPhase(0, t);
-    const float cycle = 2 * kPi * phase;
-    const float mid = 2 * kPi * (phase - 0.5f * p.duty);
-    const float heading = path.Heading(t);
-    const float yaw_osc = -p.pelvis_yaw * ratio * std::cos(cycle);
-    const Eigen::Quaternionf root = RotY(heading + yaw_osc) * RotX(p.lean * ratio);
-    const Eigen::Vector3f left(std::cos(heading), 0.0f, -std::sin(heading));
-    const Eigen::Vector3f pelvis = path.Position(t) + p.sway * ratio * std::cos(mid) * left;
+    g.cycle = 2 * kPi * phase;
+    g.mid = 2 * kPi * (phase - 0.5f * p.duty);  // 0 at left mid-stance
+    g.heading = path.Heading(t);
+    g.yaw_osc = -p.pelvis_yaw * g.ratio * std::cos(g.cycle);
+    g.root = RotY(g.heading + g.yaw_osc) * RotX(p.lean * g.ratio);
+    const Eigen::Vector3f left(std::cos(g.heading), 0.0f, -std::sin(g.heading));
+    g.pelvis = path.Position(t) + p.sway * g.ratio * std::cos(g.mid) * left;
+    for (int k = 0; k < 2; ++k) g.feet[k] = planner.Evaluate(k, t);
     // Walking vaults over the stance leg (highest at mid-stance), running compresses it
     // (lowest at mid-stance); then no higher than both legs can reach.
     const float bob_sign = run ? -1.0f : 1.0f;
     float candidates[3];
-    candidates[0] = stand_height - p.crouch * ratio +
-                    bob_sign * p.bob * ratio * std::cos(2 * mid) - 0.005f;
+    candidates[0] = stand_height - p.crouch * g.ratio +
+                    bob_sign * p.bob * g.ratio * std::cos(2 * g.mid) - 0.005f;
     for (int k = 0; k < 2; ++k) {
-      const FootTarget foot = planner.Evaluate(k, t);
-      candidates[1 + k] =
-          ReachableHeight(s, kLHip + k, pelvis, root, foot.ankle, p.reach) + 0.5f * foot.relax;
+      candidates[1 + k] = ReachableHeight(s, kLHip + k, g.pelvis, g.root, g.feet[k].ankle, p.reach) +
+                          0.5f * g.feet[k].relax;
     }
     height[f] = SmoothMin(candidates, 3, 0.01f);
     preferred_height[f] = candidates[0];
@@ -246,48 +256,20 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
     eroded.swap(tmp);
   }
 
-  const auto pose_at = [&](int f, float h, bool* grounded) {
-    const float t = in.time(f);
-    const float ratio = path.SpeedRatio(t);
-    const float phase = planner.FootPhase(0, t);
-    const float cycle = 2 * kPi * phase;
-    const float mid = 2 * kPi * (phase - 0.5f * p.duty);  // 0 at left mid-stance
-    const float heading = path.Heading(t);
+  // The standing pose with frame f's root at pelvis height h and its legs solved.
+  const auto legs_at = [&](int f, float h) {
+    const GaitFrame& g = frames[f];
     FramePose pose = standing;
-
-    // Root: heading, pelvis rotation against the swinging leg, forward lean.
-    const float yaw_osc = -p.pelvis_yaw * ratio * std::cos(cycle);
-    pose.local[kPelvis] = RotY(heading + yaw_osc) * RotX(p.lean * ratio);
-    const Eigen::Vector3f left(std::cos(heading), 0.0f, -std::sin(heading));
-    Eigen::Vector3f pelvis = path.Position(t) + p.sway * ratio * std::cos(mid) * left;
-
-    FootTarget feet[2] = {planner.Evaluate(0, t), planner.Evaluate(1, t)};
-    pelvis.y() = h;
-    pose.pelvis = pelvis;
-
+    pose.local[kPelvis] = g.root;
+    pose.pelvis = g.pelvis;
+    pose.pelvis.y() = h;
     for (int k = 0; k < 2; ++k) {
       // The kneecap faces between the body's heading and the foot's: on a turn a planted
       // foot keeps the yaw it landed with while the body turns on, and facing the knee
       // along the heading alone put the whole difference into the ankle's twist.
-      SolveLegIk(s, kLHip + k, feet[k].ankle, feet[k].rotation,
-                 HeadingDirection(0.5f * (heading + feet[k].yaw)), &pose, feet[k].min_knee);
-      pose.local[kLFoot + k] = RotX(feet[k].toe_bend);
-    }
-    if (grounded != nullptr) *grounded = feet[0].stance || feet[1].stance;
-
-    // Trunk: counter-rotation of the chest, a little extra lean when running, head level.
-    pose.local[kSpine1] = RotY(-0.4f * yaw_osc);
-    pose.local[kSpine3] = RotY(-0.8f * yaw_osc) * RotX(run ? 0.05f * ratio : 0.0f);
-    pose.local[kNeck] = RotX(-0.6f * p.lean * ratio);
-    // Arms swing against the legs: the left arm is back when the left foot strikes.
-    for (int k = 0; k < 2; ++k) {
-      const float side = k == 0 ? 1.0f : -1.0f;
-      const float forward = -p.arm_swing * ratio * std::cos(cycle - kPi * k);
-      const float abduct = run ? 1.3f : 1.25f;
-      pose.local[kLShoulder + k] = RotX(-forward) * RotZ(-side * abduct);
-      const float elbow = 0.15f + (p.elbow - 0.15f) * (run ? std::max(ratio, 0.3f) : 1.0f) +
-                          0.25f * std::max(forward, 0.0f);
-      pose.local[kLElbow + k] = RotY(-side * elbow);
+      SolveLegIk(s, kLHip + k, g.feet[k].ankle, g.feet[k].rotation,
+                 HeadingDirection(0.5f * (g.heading + g.feet[k].yaw)), &pose, g.feet[k].min_knee);
+      pose.local[kLFoot + k] = RotX(g.feet[k].toe_bend);
     }
     return pose;
   };
@@ -296,7 +278,7 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
   for (int f = 0; f < in.frames; ++f) preferred[f] = std::min(preferred_height[f], height[f]);
   const std::vector<float> heights = SmoothPelvisHeights(
       height, preferred, eroded, in.fps, [&](int f, float h) {
-        const FramePose pose = pose_at(f, h, nullptr);
+        const FramePose pose = legs_at(f, h);
         Eigen::VectorXf angles(18);
         for (int k = 0; k < 2; ++k) {
           for (int j = 0; j < 3; ++j) {
@@ -306,9 +288,24 @@ PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
         return angles;
       });
   for (int f = 0; f < in.frames; ++f) {
-    bool grounded = false;
-    track.frames[f] = pose_at(f, heights[f], &grounded);
-    track.grounded[f] = grounded ? 1 : 0;
+    const GaitFrame& g = frames[f];
+    FramePose pose = legs_at(f, heights[f]);
+    track.grounded[f] = (g.feet[0].stance || g.feet[1].stance) ? 1 : 0;
+    // Trunk: counter-rotation of the chest, a little extra lean when running, head level.
+    pose.local[kSpine1] = RotY(-0.4f * g.yaw_osc);
+    pose.local[kSpine3] = RotY(-0.8f * g.yaw_osc) * RotX(run ? 0.05f * g.ratio : 0.0f);
+    pose.local[kNeck] = RotX(-0.6f * p.lean * g.ratio);
+    // Arms swing against the legs: the left arm is back when the left foot strikes.
+    for (int k = 0; k < 2; ++k) {
+      const float side = k == 0 ? 1.0f : -1.0f;
+      const float forward = -p.arm_swing * g.ratio * std::cos(g.cycle - kPi * k);
+      const float abduct = run ? 1.3f : 1.25f;
+      pose.local[kLShoulder + k] = RotX(-forward) * RotZ(-side * abduct);
+      const float elbow = 0.15f + (p.elbow - 0.15f) * (run ? std::max(g.ratio, 0.3f) : 1.0f) +
+                          0.25f * std::max(forward, 0.0f);
+      pose.local[kLElbow + k] = RotY(-side * elbow);
+    }
+    track.frames[f] = pose;
   }
   return track;
 }
