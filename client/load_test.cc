@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
-#include <mutex>
 #include <thread>
 
 #include <nlohmann/json.hpp>

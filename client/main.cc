@@ -19,7 +19,7 @@ void AddMotionFlags(CLI::App* cmd, MotionRequestArgs* a) {
   cmd->add_option("--frames", a->frames, "length in frames (default: 4 seconds)");
   cmd->add_option("--seconds", a->seconds, "length in seconds");
   cmd->add_option_function<uint64_t>("--seed", [a](uint64_t s) { a->seed = s; },
-                                     "same seed, same motion (default: drawn by the server and printed)");
+                                     "same seed, same motion (default: drawn at random and printed)");
   cmd->add_option("--sampler", a->sampler, "ddpm or ddim (default: the model's)")
       ->check(CLI::IsMember({"ddpm", "ddim"}));
   cmd->add_option("--steps", a->steps, "denoising steps (default: the model's)");

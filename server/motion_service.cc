@@ -432,8 +432,7 @@ grpc::ServerUnaryReactor* MotionService::GetBody(grpc::CallbackServerContext* co
   reply->set_faces(TensorBytes(body.faces.to(torch::kCPU).to(torch::kInt32)));
   for (const std::string& j : body.joint_names) reply->add_joint_names(j);
   for (int p : body.parents) reply->add_parents(p);
-  reply->set_rest_joints(TensorBytes(
-      RegressJoints(*bundle_, body.template_vertices.unsqueeze(0)).squeeze(0).to(torch::kCPU).to(torch::kFloat32)));
+  reply->set_rest_joints(TensorBytes(RestJoints(*bundle_).to(torch::kCPU).to(torch::kFloat32)));
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

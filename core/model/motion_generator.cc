@@ -155,6 +155,10 @@ torch::Tensor RegressJoints(const ModelBundle& bundle, const torch::Tensor& vert
   return bundle.body.joint_regressor.to(vertices.device()).matmul(vertices);
 }
 
+torch::Tensor RestJoints(const ModelBundle& bundle) {
+  return RegressJoints(bundle, bundle.body.template_vertices);
+}
+
 MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {
   torch::NoGradGuard no_grad;
   const int k = bundle.config.k;
@@ -174,7 +178,7 @@ MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int 
   m.faces = bundle.body.TemplateMesh().faces;
   m.parents = bundle.body.parents;
   m.joint_names = bundle.body.joint_names;
-  m.rest_joints = rows(RegressJoints(bundle, bundle.body.template_vertices.unsqueeze(0)).flatten(1));
+  m.rest_joints = rows(RestJoints(bundle).unsqueeze(0));  // [1, J * 3]
   return m;
 }
 

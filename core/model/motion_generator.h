@@ -93,6 +93,9 @@ torch::Tensor DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n);
 torch::Tensor WorldVertices(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime = 0);
 // Joints [F, J, 3] regressed from world vertices [F, N, 3].
 torch::Tensor RegressJoints(const ModelBundle& bundle, const torch::Tensor& vertices);
+// The body's joints in its rest (T) pose [J, 3]: regressed from the template vertices.
+// Skeletal exports (BVH) use it as their rest pose; GetBody sends it to clients.
+torch::Tensor RestJoints(const ModelBundle& bundle);
 // The world-space meshes, joints and root trajectory of x0, on the CPU, for export.
 MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime = 0);
 

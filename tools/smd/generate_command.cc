@@ -4,7 +4,8 @@
 //                --text "a person walks forward" --frames 60 --seed 1 --out out/walk/
 //   smd generate ... --action jump --sampler ddpm --steps 100 --out out/jump.glb
 //
-// Output: a .glb, an .npz or an OBJ sequence (core/export/motion_export.h), in world space with the root rotation and translation re-applied, and the feet put on
+// Output: a .glb, an .npz, a .bvh or an OBJ sequence (core/export/motion_export.h), in
+// world space with the root rotation and translation re-applied, and the feet put on
 // the ground and held still at their contacts (FinishedMeshMotion in
 // core/model/motion_generator.h).
 #include <ATen/Parallel.h>
