@@ -216,13 +216,20 @@ absl::StatusOr<MotionClip> GenerateProceduralClip(const BodyModel& body,
   const int frames = in.frames;
   clip.root_translation.resize(frames, 3);
   clip.joint_rotations.resize(frames, 3 * motion_internal::kJ);
+  // The generators aim inside the joint limits; clamping keeps the promise where an
+  // extreme variation still leaves them: over seeds 1-200 of walk and run (400 clips),
+  // one did, in its last frame, by 0.15 rad at the ankle at toe-off (run seed 83).
+  // Grounding below runs after it, so a clamped foot still meets the ground. The root is
+  // not clamped: its limits bound the tilt, its heading is free.
+  const std::array<JointLimit, 24>& limits = ProceduralJointLimits();
   for (int f = 0; f < frames; ++f) {
     const motion_internal::FramePose& pose = track.frames[f];
     // Forward places joint 0 at its shaped rest position plus the translation.
     clip.root_translation.row(f) = (pose.pelvis - subject.rest[0]).transpose();
     for (int j = 0; j < motion_internal::kJ; ++j) {
-      clip.joint_rotations.block<1, 3>(f, 3 * j) =
-          motion_internal::ToAxisAngle(pose.local[j]).transpose();
+      Eigen::Vector3f r = motion_internal::ToAxisAngle(pose.local[j]);
+      if (j > 0) r = r.cwiseMax(limits[j].min).cwiseMin(limits[j].max);
+      clip.joint_rotations.block<1, 3>(f, 3 * j) = r.transpose();
     }
   }
   SMD_ASSIGN_OR_RETURN(const BodyModelTensors tensors,
@@ -233,6 +240,7 @@ absl::StatusOr<MotionClip> GenerateProceduralClip(const BodyModel& body,
   facts.action = spec.action;
   facts.variation = variation;
   if (track.repetitions > 0) facts.variation.repetitions = track.repetitions;
+  if (track.speed > 0) facts.variation.speed = track.speed;
   facts.duration_seconds = clip.seconds();
   facts.sex = subject.has_sex_component ? subject.sex : 0.0f;
   facts.has_sex = subject.has_sex_component;

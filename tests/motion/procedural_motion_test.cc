@@ -262,9 +262,9 @@ void ExpectSmoothAndWithinLimits(const MotionClip& clip, bool gait) {
 // the knees, run also 0.19 rad past the ankle's -1.15 limit, until the pelvis height became
 // a least-squares fit for smooth legs (core/motion/internal/pelvis_height.h), walking kept
 // more knee flexion in stance and both gaits lifted the swing foot less: 0.64 / 0.52 and
-// 0.59 / 0.54 now. Over seeds 1-12 the legs stay within 0.64 / 0.54, but walk seeds 8, 11,
-// 12 and run seeds 5, 6, 12 leave the hip's +-0.6 adduction range by up to 0.07 rad on
-// turns (before the fit: walk 8, 12 and run 3, 4, 5, 6, 8, 9, 12, mostly the ankle).
+// 0.59 / 0.54 now. On tight turns the outer swing foot cut the chord between its
+// footprints and the hip adducted up to 0.19 rad past its limit; the swing foot now
+// follows the path's curve (GaitsOnManySeeds checks 40 seeds of each).
 TEST_P(EveryAction, WithinJointLimitsAndSmooth) {
   const Action action = static_cast<Action>(GetParam());
   const Fixture& fx = Shared();
@@ -324,6 +324,22 @@ TEST(ProceduralMotion, GaitBoundsHoldForRealCapture) {
     ++checked;
   }
   EXPECT_GE(checked, 35);
+}
+
+TEST(ProceduralMotion, GaitsOnManySeeds) {
+  // Walks and runs over 40 seeds each (circles, turns, starts and stops, fast and slow,
+  // short and tall bodies) keep the gait bounds and their joint limits. Before the swing
+  // foot followed curved paths, 6 of the first 24 left the hip's adduction range; before
+  // tight turns slowed the pace, 18 of these 80 exceeded the leg bounds (up to 0.77 rad).
+  const Fixture& fx = Shared();
+  for (Action action : {Action::kWalk, Action::kRun}) {
+    for (uint32_t seed = 1; seed <= 40; ++seed) {
+      SCOPED_TRACE(absl::StrCat(ActionName(action), " seed ", seed));
+      const std::vector<float> shape =
+          ShapeWith(fx.body, "stature", 0.5f * (static_cast<int>(seed % 7) - 3));
+      ExpectSmoothAndWithinLimits(Generate(SampleProceduralSpec(action, shape, seed)), true);
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Actions, EveryAction, ::testing::Range(0, kNumActions),

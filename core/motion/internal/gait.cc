@@ -40,15 +40,32 @@ struct GaitParams {
   bool run;
 };
 
-GaitParams MakeParams(const Subject& s, const MotionVariation& v, bool run) {
+// Most sideways (centripetal) acceleration a walker or runner takes on a turn, m/s^2:
+// people slow down for tight turns. At the turn's peak heading rate the speed is held to
+// a / rate. Faster, the legs of walks around 1.2 m circles at 1.6 m/s moved by up to
+// 0.77 rad per frame (beyond what the CMU captures do) and the ankles left their limits.
+constexpr float kMaxWalkTurnAccel = 0.3f * kGravity, kMaxRunTurnAccel = 0.6f * kGravity;
+
+GaitParams MakeParams(const Subject& s, const MotionVariation& v, float duration, bool run,
+                      float* pace) {
   GaitParams p;
   p.run = run;
   const float l = s.leg_length;
   const float scale = l / kReferenceLegLength;
   // Equal Froude number v^2 / (g l) means dynamically similar gaits: speed grows with
   // sqrt(leg length). Heavier-than-size bodies choose lower Froude numbers.
-  float froude = (run ? 1.0f : 0.22f) * v.speed * s.mass_factor * s.mass_factor;
+  const float asked = (run ? 1.0f : 0.22f) * v.speed * s.mass_factor * s.mass_factor;
+  float froude = asked;
+  // The heading follows a SmootherStep, whose peak rate is 15/8 of its mean.
+  const float span = std::max(v.turn_end - v.turn_start, 1e-3f) * duration;
+  const float peak_rate = 1.875f * std::abs(v.turn) / span;
+  if (peak_rate > 1e-3f) {
+    const float max_speed = (run ? kMaxRunTurnAccel : kMaxWalkTurnAccel) / peak_rate;
+    froude = std::min(froude, max_speed * max_speed / (kGravity * l));
+  }
   froude = std::clamp(froude, run ? 0.4f : 0.05f, run ? 2.2f : 0.42f);
+  *pace = froude < std::clamp(asked, run ? 0.4f : 0.05f, run ? 2.2f : 0.42f)
+              ? v.speed * froude / asked : 0.0f;
   p.top_speed = std::sqrt(froude * kGravity * l);
   // Step length relative to leg length grows with speed (slower cadence growth):
   // walking 0.78 l at Fr 0.25, running 1.1 l at Fr 1.
@@ -103,8 +120,15 @@ class GaitPlanner {
   // Gait phase of foot k (0 left, 1 right; the right foot half a cycle later).
   float FootPhase(int k, float t) const { return p_.cycle_hz * t + phase0_ - 0.5f * k; }
 
-  Footprint Print(int k, int n) const {
-    const float t = (n + 0.5f * p_.duty + 0.5f * k - phase0_) / p_.cycle_hz;
+  // When foot k's stance n is at its middle, where its footprint is taken.
+  float PrintTime(int k, int n) const {
+    return (n + 0.5f * p_.duty + 0.5f * k - phase0_) / p_.cycle_hz;
+  }
+
+  Footprint Print(int k, int n) const { return PrintAt(k, PrintTime(k, n)); }
+
+  // Foot k's footprint were it taken at time t: beside the path, facing along it.
+  Footprint PrintAt(int k, float t) const {
     const float yaw = path_.Heading(t);
     const Eigen::Vector3f left(std::cos(yaw), 0.0f, -std::sin(yaw));  // +X rotated by yaw
     const float side = k == 0 ? 1.0f : -1.0f;
@@ -160,6 +184,23 @@ class GaitPlanner {
     const float ac = std::clamp((sw - 0.05f) / 0.9f, 0.0f, 1.0f);
     const float a = ac * ac * (3.0f - 2.0f * ac);
     out.ankle = (1 - a) * start + a * next.ankle;
+    // On a curved path the swing foot follows the curve, not the chord between its two
+    // footprints: the chord of the outer foot cuts inside the pelvis's arc, and on tight
+    // turns the hip adducted past its limit to reach it mid-swing. The offset is the
+    // footprint curve's bulge from that chord (0 at both ends, and on straight paths).
+    const float t0 = PrintTime(k, n), t1 = PrintTime(k, n + 1);
+    const Eigen::Vector3f bulge = PrintAt(k, t0 + a * (t1 - t0)).ankle -
+                            ((1 - a) * here.ankle + a * next.ankle);
+    // Only across the chord: along it the time-parametrised curve runs ahead of the
+    // foot's easing where the path slows down (stops), and the foot slid as it landed.
+    // Weighted by the lift, so that near the ground the foot still moves as before (a
+    // sideways start made the toes, still in the contact band, skate by up to 8 mm more).
+    const Eigen::Vector3f chord = next.ankle - here.ankle;
+    const Eigen::Vector3f across = Eigen::Vector3f(-chord.z(), 0.0f, chord.x());
+    if (across.norm() > 1e-4f) {
+      const Eigen::Vector3f side = across.normalized();
+      out.ankle += LiftProfile(sw) * side.dot(bulge) * side;
+    }
     out.ankle.y() += p_.lift * ratio * LiftProfile(sw);
     const float pitch = rise * (1.0f - SmootherStep(0.0f, 0.45f, sw)) -
                         p_.toe_up * ratio * Window(0.35f, 1.0f, 0.3f, sw);
@@ -184,13 +225,13 @@ class GaitPlanner {
 PoseTrack GenerateLocomotion(const GeneratorInput& in, bool run) {
   const Subject& s = *in.subject;
   const MotionVariation& v = in.variation;
-  const GaitParams p = MakeParams(s, v, run);
+  PoseTrack track;
+  const GaitParams p = MakeParams(s, v, in.duration(), run, &track.speed);
   const GroundPath path(v, in.duration(), p.top_speed, run ? 1.2f : 1.0f);
   const GaitPlanner planner(s, p, path, v.phase);
   const FramePose standing = StandingPose(s);
   const float stand_height = standing.pelvis.y();
 
-  PoseTrack track;
   track.frames.resize(in.frames);
   track.grounded.resize(in.frames);
   // Pelvis height, first pass: per frame the lowest of the preferred height and what each

@@ -21,6 +21,9 @@ struct PoseTrack {
   // asks for into the clip (0: as asked, or not a repeated action). Captions describe
   // this count, not the requested one.
   int repetitions = 0;
+  // Relative pace (MotionVariation::speed) actually used, where a walk or run goes
+  // slower than the variation asks for (tight turns); 0: as asked. Captions describe it.
+  float speed = 0;
 };
 
 // What every action generator receives. `frames` >= 1, fps > 0.
