@@ -3,8 +3,8 @@
 #   podman build --format docker -t smd:latest .          # or docker build -t smd:latest .
 #   podman run -p 50051:50051 -p 9464:9464 smd:latest
 #
-# Stage "builder" installs the build dependencies with the project's own script
-# (scripts/install-deps.sh, as the README's commands do) and compiles the three binaries.
+# Stages "deps" and "builder" install the build dependencies with the project's own script
+# (scripts/install-deps.sh, as the README's commands do) and compile the three binaries.
 # Stage "runtime" is Debian with only those binaries, the bundled model and the shared
 # libraries they load (their ldd closure), run as a non-root user. Server flags come from
 # SMD_* environment variables or arguments after the image name (docs/SERVER.md).
@@ -20,8 +20,10 @@
 # reuses compiled objects between image builds (scripts/container-image.sh does).
 ARG BASE=debian:bookworm
 
-FROM ${BASE} AS builder
-# Only the script first, so editing sources does not re-run the package installation.
+# Stage "deps": the base with the build dependencies, no sources (scripts/test.sh builds it
+# early, beside the host build, as its downloads are the slowest part of the image).
+FROM ${BASE} AS deps
+# Only the script, so editing sources does not re-run the package installation.
 COPY scripts/install-deps.sh /src/scripts/install-deps.sh
 RUN SMD_DEPS=build /src/scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 # CUDA: NVIDIA-built LibTorch 2.x replaces Debian's CPU LibTorch 1.13 for CMake.
@@ -31,9 +33,12 @@ RUN if [ -n "$LIBTORCH_URL" ]; then \
       curl -fsSL -o /tmp/libtorch.zip "$LIBTORCH_URL" && unzip -q /tmp/libtorch.zip -d /opt && \
       rm -rf /tmp/libtorch.zip /var/lib/apt/lists/*; \
     fi
+FROM deps AS builder
 COPY . /src
 WORKDIR /src
-ENV CCACHE_DIR=/ccache CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 CCACHE_COMPILERCHECK=content
+# LANG as scripts/build.sh sets it: ccache hashes the locale.
+ENV CCACHE_DIR=/ccache CCACHE_BASEDIR=/src CCACHE_NOHASHDIR=1 CCACHE_COMPILERCHECK=content \
+    LANG=C.UTF-8
 # Build inside /src (as the host builds inside its checkout), so that ccache's keys,
 # relative to CCACHE_BASEDIR, are the same as the host's and its objects are reused.
 RUN prefix=""; if [ -d /opt/libtorch ]; then prefix="-DCMAKE_PREFIX_PATH=/opt/libtorch"; fi && \

@@ -10,8 +10,9 @@
 #   scripts/container-test.sh          (needs podman, runc, debootstrap, podman-compose)
 #   SMD_CONTAINER_IMAGE=smd:latest scripts/container-test.sh    (an image already built)
 # Exit status 0 when every check passes; 77 (skipped) as a CTest test unless
-# SMD_CONTAINER_TESTS=1, or without podman: compiling inside the image takes about an hour
-# on 2 cores when ccache has nothing for it, too long for every CI run (docs/DEPLOY.md).
+# SMD_CONTAINER_TESTS=1 (scripts/test.sh sets it in CI) or without podman outside CI. The
+# image build reuses the host build's objects through ccache (5 minutes on 2 cores
+# after a host build; about an hour with nothing in ccache).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ -n "${SMD_UNDER_CTEST:-}" ] && [ "${SMD_CONTAINER_TESTS:-0}" != "1" ]; then

@@ -34,9 +34,11 @@ foreach(layer_dir ${SMD_TEST_LAYERS})
 endforeach()
 
 # The containers for real (scripts/container-test.sh): the image from the Dockerfile, the
-# server container, the Compose stack and its Prometheus. It builds the image, which is
-# slow, so it runs only with SMD_CONTAINER_TESTS=1 (exit status 77 counts as skipped).
+# server container, the Compose stack and its Prometheus. It runs with
+# SMD_CONTAINER_TESTS=1, which scripts/test.sh sets in CI (exit status 77 counts as
+# skipped). The longest test by far, so it starts first (COST) beside the others.
 add_test(NAME Containers.ImageServerComposeAndPrometheus
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/container-test.sh)
 set_tests_properties(Containers.ImageServerComposeAndPrometheus PROPERTIES
-  TIMEOUT 5400 SKIP_RETURN_CODE 77 ENVIRONMENT "SMD_BUILD_DIR=${CMAKE_BINARY_DIR};SMD_UNDER_CTEST=1")
+  TIMEOUT 5400 SKIP_RETURN_CODE 77 COST 100000
+  ENVIRONMENT "SMD_BUILD_DIR=${CMAKE_BINARY_DIR};SMD_UNDER_CTEST=1")

@@ -59,8 +59,8 @@ float Percentile(std::vector<float> values, double percentile) {
 namespace {
 
 // The lowest vertex of frames [begin, end) of `v` ([frames, n, 3] row-major) and that
-// vertex's speed, by central difference over the neighbouring frames within [0, frames)
-// (one-sided at the ends). Writes height[f - begin] and speed[f - begin].
+// vertex's horizontal speed, by central difference over the neighbouring frames within
+// [0, frames) (one-sided at the ends). Writes height[f - begin] and speed[f - begin].
 void TrackSpan(const float* v, int frames, int64_t n, int begin, int end, double fps,
                float* height, float* speed) {
   for (int i = begin; i < end; ++i) {
@@ -74,7 +74,7 @@ void TrackSpan(const float* v, int frames, int64_t n, int begin, int end, double
     const int prev = std::max(0, i - 1), next = std::min(frames - 1, i + 1);
     if (prev == next) continue;
     double squared = 0;
-    for (int a = 0; a < 3; ++a) {
+    for (int a : {0, 2}) {
       const double d = v[(next * n + vertex) * 3 + a] - v[(prev * n + vertex) * 3 + a];
       squared += d * d;
     }

@@ -48,9 +48,11 @@ absl::StatusOr<float> GroundClip(const BodyModelTensors& body, double percentile
 // Per-frame lowest vertex of a posed clip and how fast that vertex moves.
 struct LowestVertexTrack {
   std::vector<float> height;  // [F] y of the frame's lowest vertex, metres
-  // [F] 3-D speed (m/s) of that same vertex (by index), central difference over the
-  // neighbouring frames, one-sided at the clip's ends; 0 for a one-frame clip. A vertex
-  // of a planted foot is nearly still; a swinging or jumping foot's is not.
+  // [F] horizontal speed (m/s) of that same vertex (by index), central difference over
+  // the neighbouring frames, one-sided at the clip's ends; 0 for a one-frame clip. A
+  // vertex of a planted foot barely slides; a swinging foot's does. Not the 3-D speed:
+  // a planted foot's lowest vertex also moves up and down as the foot rolls from heel to
+  // toe and with the retargeting error (by up to 1.5 m/s in a run at 20 fps).
   std::vector<float> speed;
 };
 
@@ -62,10 +64,13 @@ absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const BodyModelTensors& body
                                                     int batch_frames = 64);
 
 struct ContactGroundingOptions {
-  // A frame is in foot contact when its lowest vertex moves slower than this (m/s) ...
-  // 0.5: a planted foot's lowest vertex moves < 0.3 m/s in the retargeted CMU walks and
-  // runs (rolling heel to toe, small skating), a swinging foot 1-5 m/s.
-  double max_contact_speed = 0.5;
+  // A frame is in foot contact when its lowest vertex moves horizontally slower than
+  // this (m/s) ... 1.0: a swinging foot moves 3-5 m/s. A running stance lasts 4-5
+  // frames at 20 fps and in the first and last the speed (a difference over 0.1 s, to
+  // frames where that vertex has not landed yet or has lifted) reaches 0.5-0.8 m/s; with
+  // 0.5 (and the 3-D speed) only 2-8 of the ~24 frames of a CMU run were contacts, and
+  // its feet were 1.3-2.4 cm up at the median frame, 0.4-1.6 cm now.
+  double max_contact_speed = 1.0;
   // ... and lies at most this far (metres) above the clip's provisional ground, the
   // `ground_percentile` of the per-frame lowest vertex. 0.08: above the retargeting
   // error (stance feet at 0-6 cm), below the feet's height at the top of a jump.

@@ -495,14 +495,9 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
       // are "walk on uneven terrain" (descriptions.tsv): the performer steps onto raised
       // blocks, so their ground is not the plane y = 0 and the median says nothing.
       const bool uneven_terrain = stem == "03_01" || stem == "03_02";
-      // KNOWN DEFECT: the runs 09_01-09_09 come out at 1.3-2.4 cm, because at 20 fps few
-      // of their short stance phases pass the contact test (2-8 of ~24 frames), so most
-      // frames are interpolated; they are held to 2.5 cm until contact detection in runs
-      // is improved.
-      const bool run = stem.rfind("09_", 0) == 0;
-      if (!uneven_terrain) {
-        EXPECT_NEAR(check.lowest_median, 0.0f, run ? 0.025f : 0.02f) << path;
-      }
+      // The runs 09_01-09_09 spend about half their frames in flight; they reach
+      // 0.4-1.6 cm (1.3-2.4 cm before contacts were found by horizontal speed).
+      if (!uneven_terrain) EXPECT_NEAR(check.lowest_median, 0.0f, 0.02f) << path;
       // KNOWN DEFECT: the per-frame root correction still steps by 1-7 cm between 20 fps
       // frames (12 cm on 08_07, an exaggerated stride), where it follows the
       // no-penetration lift of a landing foot; a root-only correction cannot do better,
