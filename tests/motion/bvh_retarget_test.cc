@@ -497,7 +497,9 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
       const bool uneven_terrain = stem == "03_01" || stem == "03_02";
       // The runs 09_01-09_09 spend about half their frames in flight; they reach
       // 0.4-1.6 cm (1.3-2.4 cm before contacts were found by horizontal speed).
-      if (!uneven_terrain) EXPECT_NEAR(check.lowest_median, 0.0f, 0.02f) << path;
+      if (!uneven_terrain) {
+        EXPECT_NEAR(check.lowest_median, 0.0f, 0.02f) << path;
+      }
       // KNOWN DEFECT: the per-frame root correction still steps by 1-7 cm between 20 fps
       // frames (12 cm on 08_07, an exaggerated stride), where it follows the
       // no-penetration lift of a landing foot; a root-only correction cannot do better,
