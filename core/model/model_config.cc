@@ -80,37 +80,25 @@ absl::Status ValidateShapeAutoencoderConfig(const ShapeAutoencoderConfig& c) {
 }
 
 std::string StaeConfigToJson(const StaeConfig& config) {
-  StaeConfig copy = config;
-  JsonFields f;
-  BindStaeConfig(f, &copy);
-  return f.Write().dump(2);
+  return BoundToJson(&BindStaeConfig, config);
 }
 
 absl::StatusOr<StaeConfig> ParseStaeConfig(absl::string_view json, absl::string_view source,
                                            const StaeConfig& defaults) {
   StaeConfig config = defaults;
-  SMD_ASSIGN_OR_RETURN(nlohmann::json j, ParseJsonText(json, source));
-  JsonFields f;
-  BindStaeConfig(f, &config);
-  SMD_RETURN_IF_ERROR(f.Read(j, source));
+  SMD_RETURN_IF_ERROR(ReadBoundJson(&BindStaeConfig, json, source, &config));
   SMD_RETURN_IF_ERROR(ValidateStaeConfig(config));
   return config;
 }
 
 std::string ShapeAutoencoderConfigToJson(const ShapeAutoencoderConfig& config) {
-  ShapeAutoencoderConfig copy = config;
-  JsonFields f;
-  BindShapeAutoencoderConfig(f, &copy);
-  return f.Write().dump(2);
+  return BoundToJson(&BindShapeAutoencoderConfig, config);
 }
 
 absl::StatusOr<ShapeAutoencoderConfig> ParseShapeAutoencoderConfig(
     absl::string_view json, absl::string_view source, const ShapeAutoencoderConfig& defaults) {
   ShapeAutoencoderConfig config = defaults;
-  SMD_ASSIGN_OR_RETURN(nlohmann::json j, ParseJsonText(json, source));
-  JsonFields f;
-  BindShapeAutoencoderConfig(f, &config);
-  SMD_RETURN_IF_ERROR(f.Read(j, source));
+  SMD_RETURN_IF_ERROR(ReadBoundJson(&BindShapeAutoencoderConfig, json, source, &config));
   SMD_RETURN_IF_ERROR(ValidateShapeAutoencoderConfig(config));
   return config;
 }

@@ -150,9 +150,7 @@ absl::StatusOr<TrainConfig> ParseTrainConfig(absl::string_view json, absl::strin
   SMD_ASSIGN_OR_RETURN(nlohmann::json j, ParseJsonText(json, source));
   SMD_ASSIGN_OR_RETURN(std::string preset, PresetName(j, source));
   SMD_ASSIGN_OR_RETURN(TrainConfig c, TrainPreset(preset));
-  JsonFields f;
-  BindTrain(f, &c);
-  SMD_RETURN_IF_ERROR(f.Read(j, source));
+  SMD_RETURN_IF_ERROR(ReadBoundJson(&BindTrain, json, source, &c));
   absl::Status valid = ValidateStaeConfig(c.model);
   if (!valid.ok()) return absl::InvalidArgumentError(absl::StrCat(source, ": model.", valid.message()));
   return c;
@@ -163,26 +161,18 @@ absl::StatusOr<ShapeTrainConfig> ParseShapeTrainConfig(absl::string_view json,
   SMD_ASSIGN_OR_RETURN(nlohmann::json j, ParseJsonText(json, source));
   SMD_ASSIGN_OR_RETURN(std::string preset, PresetName(j, source));
   SMD_ASSIGN_OR_RETURN(ShapeTrainConfig c, ShapeTrainPreset(preset));
-  JsonFields f;
-  BindShapeTrain(f, &c);
-  SMD_RETURN_IF_ERROR(f.Read(j, source));
+  SMD_RETURN_IF_ERROR(ReadBoundJson(&BindShapeTrain, json, source, &c));
   absl::Status valid = ValidateShapeAutoencoderConfig(c.model);
   if (!valid.ok()) return absl::InvalidArgumentError(absl::StrCat(source, ": ", valid.message()));
   return c;
 }
 
 std::string TrainConfigToJson(const TrainConfig& config) {
-  TrainConfig copy = config;
-  JsonFields f;
-  BindTrain(f, &copy);
-  return f.Write().dump(2);
+  return BoundToJson(&BindTrain, config);
 }
 
 std::string ShapeTrainConfigToJson(const ShapeTrainConfig& config) {
-  ShapeTrainConfig copy = config;
-  JsonFields f;
-  BindShapeTrain(f, &copy);
-  return f.Write().dump(2);
+  return BoundToJson(&BindShapeTrain, config);
 }
 
 }  // namespace smd

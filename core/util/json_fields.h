@@ -53,6 +53,31 @@ class JsonFields {
 // Parses `text` as JSON: INVALID_ARGUMENT naming `source` and the parser's message.
 absl::StatusOr<nlohmann::json> ParseJsonText(absl::string_view text, absl::string_view source);
 
+// A config struct's binding: `bind(fields, &config)` adds one field per member.
+template <typename Config>
+using BindFn = void (*)(JsonFields&, Config*);
+
+// The JSON text (indented) of `config`, every field through `bind`.
+template <typename Config>
+std::string BoundToJson(BindFn<Config> bind, const Config& config) {
+  Config copy = config;  // the binding takes pointers; writing does not change them
+  JsonFields fields;
+  bind(fields, &copy);
+  return fields.Write().dump(2);
+}
+
+// Parses `text` and overrides the fields of *config whose keys it has, through `bind`.
+// Errors as ParseJsonText and JsonFields::Read.
+template <typename Config>
+absl::Status ReadBoundJson(BindFn<Config> bind, absl::string_view text, absl::string_view source,
+                           Config* config) {
+  absl::StatusOr<nlohmann::json> json = ParseJsonText(text, source);
+  if (!json.ok()) return json.status();
+  JsonFields fields;
+  bind(fields, config);
+  return fields.Read(*json, source);
+}
+
 }  // namespace smd
 
 #endif  // SMD_CORE_UTIL_JSON_FIELDS_H_
