@@ -515,6 +515,26 @@ TEST(ProceduralMotion, WalkTurnsAsRequested) {
   EXPECT_GT(clip.root_translation(n - 1, 0) - clip.root_translation(0, 0), 0.5f);
 }
 
+TEST(ProceduralMotion, TightCirclesSlowTheWalkAndItsCaptions) {
+  // A fast walk asked to circle 6 rad in 4 s would need ~0.5 g sideways at the turn's
+  // peak; it slows to 0.3 g, and its captions describe the slower pace.
+  ProceduralClipSpec spec = SampleProceduralSpec(Action::kWalk, {}, 3);
+  spec.variation->speed = 1.5f;
+  spec.variation->start_from_rest = spec.variation->stop_at_end = false;
+  ProceduralClipSpec circle = spec;
+  circle.variation->turn = 6.0f;
+  circle.variation->turn_start = 0.0f;
+  circle.variation->turn_end = 1.0f;
+  const float straight_speed = MeanSpeed(Generate(spec));
+  const MotionClip clip = Generate(circle);
+  EXPECT_LT(MeanSpeed(clip), 0.75f * straight_speed);
+  for (const std::string& c : clip.captions) {
+    for (const char* fast : {"quickly", "briskly", "strides"}) {
+      EXPECT_EQ(c.find(fast), std::string::npos) << c;
+    }
+  }
+}
+
 TEST(ProceduralMotion, KickCaptionsCountTheKicksThatFit) {
   // Each kick takes at least 1.5 s, so a 4 s clip asked for three kicks does two, and
   // its captions must say two, never three.
