@@ -60,6 +60,35 @@ TEST(GroundMeshMotion, PutsFloatingAndSinkingFeetBackOnTheGround) {
   }
 }
 
+TEST(TrackLowestVertex, SpeedIsHorizontal) {
+  // A planted foot's lowest vertex rises and sinks as the foot rolls and with retargeting
+  // error (up to 1.5 m/s in a run at 20 fps) but barely slides; a swinging foot slides.
+  // The contact test uses the horizontal speed, so only the sliding vertex is fast.
+  const auto motion = [](float dx, float dy) {
+    MeshMotion m;
+    m.fps = 20;
+    m.vertices = MeshMotion::Rows::Zero(5, 6);
+    for (int f = 0; f < 5; ++f) {
+      m.vertices(f, 0) = dx * f;
+      m.vertices(f, 1) = (f % 2) * dy;  // vertex 0, the lowest, bobbing or sliding
+      m.vertices(f, 4) = 1.0f;          // vertex 1, a metre up
+    }
+    return m;
+  };
+  absl::StatusOr<LowestVertexTrack> bobbing = TrackLowestVertex(motion(0.0f, 0.04f));
+  absl::StatusOr<LowestVertexTrack> sliding = TrackLowestVertex(motion(0.08f, 0.0f));
+  ASSERT_TRUE(bobbing.ok() && sliding.ok());
+  for (int f = 0; f < 5; ++f) {
+    EXPECT_NEAR(bobbing->speed[f], 0.0f, 1e-6f) << f;  // 0.8 m/s vertically
+    EXPECT_NEAR(sliding->speed[f], 1.6f, 1e-4f) << f;
+  }
+  ContactGroundingReport report;
+  ContactGroundShift(*bobbing, 20, {}, &report);
+  EXPECT_EQ(report.contact_frames, 5);
+  ContactGroundShift(*sliding, 20, {}, &report);
+  EXPECT_EQ(report.contact_frames, 0);
+}
+
 TEST(GroundMeshMotion, RejectsAnEmptyMotion) {
   MeshMotion empty;
   EXPECT_EQ(GroundMeshMotion({}, &empty).status().code(), absl::StatusCode::kInvalidArgument);
