@@ -1,5 +1,7 @@
 #include "core/motion/bvh_retarget.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -40,6 +42,103 @@ std::vector<Eigen::Vector3d> RestJoints(const BodyModel& body, const std::vector
     }
   }
   return joints;
+}
+
+Eigen::Quaterniond AxisAngleToQuaternion(const Eigen::Vector3d& r) {
+  const double angle = r.norm();
+  if (angle < 1e-12) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
+}
+
+// The leg above joint j as (hip, knee, ankle): going up from j, the first joint whose
+// bone to its parent and whose parent's bone to its own parent are both longer than 15%
+// of the skeleton's height (shin and thigh; toes and feet are shorter). False if none
+// (a vertex of the trunk or arms), or if the hip would be the root.
+bool LegAbove(const BodyModel& body, const std::vector<Eigen::Vector3d>& rest, int j,
+              std::array<int, 3>* leg) {
+  double lo = rest[0].y(), hi = rest[0].y();
+  for (const Eigen::Vector3d& p : rest) {
+    lo = std::min(lo, p.y());
+    hi = std::max(hi, p.y());
+  }
+  const double min_bone = 0.15 * (hi - lo);
+  for (int a = j; a > 0; a = body.parents[a]) {
+    const int k = body.parents[a];
+    if (k <= 0 || body.parents[k] <= 0) return false;
+    const int h = body.parents[k];
+    if ((rest[a] - rest[k]).norm() > min_bone && (rest[k] - rest[h]).norm() > min_bone) {
+      *leg = {h, k, a};
+      return true;
+    }
+  }
+  return false;
+}
+
+// Raises, in every frame of `clip` whose lowest vertex is below y = 0, the leg that
+// vertex belongs to (its skinning joint's LegAbove) by that depth: the ankle goes up
+// through two-bone IK, the knee staying on its side of the hip-ankle line, and the foot
+// keeps its orientation, so a landing foot meets the ground by bending the knee instead of
+// lifting the whole body. Two passes (the other foot may be the lowest next). Vertices
+// skinned partly above the ankle do not rise by the full depth; the caller lifts what
+// is left by the root.
+absl::Status RaiseSinkingFeet(const BodyModel& body, const BodyModelTensors& tensors,
+                              MotionClip* clip) {
+  const std::vector<Eigen::Vector3d> rest = RestJoints(body, clip->shape);
+  const int num_joints = body.num_joints();
+  for (int pass = 0; pass < 2; ++pass) {
+    SMD_ASSIGN_OR_RETURN(const LowestVertexTrack track, TrackLowestVertex(tensors, *clip));
+    for (int f = 0; f < clip->num_frames(); ++f) {
+      const double depth = -track.height[f];
+      if (!(depth > 1e-4)) continue;
+      Eigen::Index joint = 0;
+      body.weights.row(track.vertex[f]).maxCoeff(&joint);
+      std::array<int, 3> leg;
+      if (!LegAbove(body, rest, static_cast<int>(joint), &leg)) continue;
+      // Forward kinematics: global rotations and joint positions.
+      std::vector<Eigen::Quaterniond> global(num_joints);
+      std::vector<Eigen::Vector3d> position(num_joints);
+      for (int j = 0; j < num_joints; ++j) {
+        const Eigen::Quaterniond local = AxisAngleToQuaternion(
+            clip->joint_rotations.block<1, 3>(f, 3 * j).transpose().cast<double>());
+        if (j == 0) {
+          global[0] = local;
+          position[0] = rest[0] + clip->root_translation.row(f).transpose().cast<double>();
+        } else {
+          const int p = body.parents[j];
+          global[j] = global[p] * local;
+          position[j] = position[p] + global[p] * (rest[j] - rest[p]);
+        }
+      }
+      const auto [h, k, a] = leg;
+      const Eigen::Vector3d hip = position[h], knee = position[k], ankle = position[a];
+      const double thigh = (knee - hip).norm(), shin = (ankle - knee).norm();
+      const Eigen::Vector3d target = ankle + Eigen::Vector3d(0, depth, 0);
+      const Eigen::Vector3d to_target = target - hip;
+      const double reach = std::clamp(to_target.norm(), std::abs(thigh - shin) + 1e-6,
+                                      thigh + shin - 1e-6);
+      const Eigen::Vector3d u = to_target.normalized();
+      Eigen::Vector3d side = (knee - hip) - (knee - hip).dot(u) * u;
+      if (side.norm() < 1e-9) continue;  // a straight leg on the target line: no knee side
+      side.normalize();
+      const double cos_hip = (thigh * thigh + reach * reach - shin * shin) / (2 * thigh * reach);
+      const double sin_hip = std::sqrt(std::max(0.0, 1 - cos_hip * cos_hip));
+      const Eigen::Vector3d new_knee = hip + thigh * (cos_hip * u + sin_hip * side);
+      const Eigen::Vector3d new_ankle = hip + reach * u;
+      const Eigen::Quaterniond turn_hip = Eigen::Quaterniond::FromTwoVectors(knee - hip, new_knee - hip);
+      const Eigen::Quaterniond turn_knee =
+          Eigen::Quaterniond::FromTwoVectors(turn_hip * (ankle - knee), new_ankle - new_knee);
+      const Eigen::Quaterniond hip_global = turn_hip * global[h];
+      const Eigen::Quaterniond knee_global = turn_knee * turn_hip * global[k];
+      const Eigen::Quaterniond locals[3] = {global[body.parents[h]].conjugate() * hip_global,
+                                            hip_global.conjugate() * knee_global,
+                                            knee_global.conjugate() * global[a]};
+      for (int i = 0; i < 3; ++i) {
+        clip->joint_rotations.block<1, 3>(f, 3 * leg[i]) =
+            QuaternionToAxisAngle(locals[i].normalized()).cast<float>().transpose();
+      }
+    }
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace
@@ -172,11 +271,29 @@ absl::StatusOr<MotionClip> RetargetBvh(const BvhMotion& bvh, const BodyModel& bo
       tensors = &*owned;
     }
     if (options.contact_grounding) {
+      // The root shift at contacts; then feet still below the ground are raised by their
+      // legs (a root-only lift bounced the whole body by 4-7 cm where a foot landed), and
+      // only what is left below is lifted by the root.
+      const RowMatrixXf before = clip.root_translation;
+      ContactGroundingOptions contact = options.contact;
+      contact.lift_below_ground = false;
       SMD_ASSIGN_OR_RETURN(const ContactGroundingReport r,
-                           GroundClipAtContacts(*tensors, options.contact, &clip));
-      shift = r.mean_shift;
+                           GroundClipAtContacts(*tensors, contact, &clip));
       contact_frames = r.contact_frames;
-      max_step = r.max_step;
+      if (options.contact.lift_below_ground) {
+        SMD_RETURN_IF_ERROR(RaiseSinkingFeet(body, *tensors, &clip));
+        SMD_ASSIGN_OR_RETURN(const LowestVertexTrack left, TrackLowestVertex(*tensors, clip));
+        for (int f = 0; f < clip.num_frames(); ++f) {
+          clip.root_translation(f, 1) -= std::min(0.0f, left.height[f]);
+        }
+      }
+      for (int f = 0; f < clip.num_frames(); ++f) {
+        const double d = before(f, 1) - clip.root_translation(f, 1);
+        shift += d / clip.num_frames();
+        if (f > 0) {
+          max_step = std::max(max_step, std::abs(d - (before(f - 1, 1) - clip.root_translation(f - 1, 1))));
+        }
+      }
     } else {
       SMD_ASSIGN_OR_RETURN(const float s, GroundClip(*tensors, options.ground_percentile, &clip));
       shift = s;

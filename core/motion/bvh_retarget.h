@@ -23,7 +23,11 @@
 // body: the lowest vertex is a toe in almost every frame (CMU's Daz skeleton has no toe
 // joint, so the body's toes follow the ankle rigidly) and its height spans 0-7 cm over a
 // walk cycle, so one constant shift grounded on the 10th percentile (the deepest toe
-// dips) left the median frame 2-5.6 cm in the air.
+// dips) left the median frame 2-5.6 cm in the air. Where a foot would still be below the
+// ground after that shift (a landing), its leg is bent by two-bone IK to raise it, the
+// foot keeping its orientation, and only what is left is lifted by the root: lifting the
+// root alone bounced the body by 3-22 cm between 20 fps frames of the CMU clips, now by at
+// most 1.4 cm (RetargetReport::max_ground_step).
 #ifndef SMD_CORE_MOTION_BVH_RETARGET_H_
 #define SMD_CORE_MOTION_BVH_RETARGET_H_
 
@@ -75,7 +79,7 @@ struct RetargetReport {
   double root_scale = 0;         // metres per source unit applied to the root path
   double ground_shift = 0;       // subtracted from the root's y (mean over frames)
   int contact_frames = 0;        // frames grounded at a foot contact (contact_grounding)
-  double max_ground_step = 0;    // largest frame-to-frame change of that shift
+  double max_ground_step = 0;    // largest frame-to-frame change of the root's y correction
 };
 
 // Retargets `bvh` onto `body` (see the file comment). The clip has body.num_joints()

@@ -62,7 +62,7 @@ namespace {
 // vertex's horizontal speed, by central difference over the neighbouring frames within
 // [0, frames) (one-sided at the ends). Writes height[f - begin] and speed[f - begin].
 void TrackSpan(const float* v, int frames, int64_t n, int begin, int end, double fps,
-               float* height, float* speed) {
+               float* height, float* speed, int* lowest) {
   for (int i = begin; i < end; ++i) {
     const float* frame = v + i * n * 3;
     int64_t vertex = 0;
@@ -70,6 +70,7 @@ void TrackSpan(const float* v, int frames, int64_t n, int begin, int end, double
       if (frame[j * 3 + 1] < frame[vertex * 3 + 1]) vertex = j;
     }
     height[i - begin] = frame[vertex * 3 + 1];
+    lowest[i - begin] = static_cast<int>(vertex);
     speed[i - begin] = 0.0f;
     const int prev = std::max(0, i - 1), next = std::min(frames - 1, i + 1);
     if (prev == next) continue;
@@ -104,6 +105,7 @@ absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const BodyModelTensors& body
   LowestVertexTrack track;
   track.height.resize(frames);
   track.speed.assign(frames, 0.0f);
+  track.vertex.assign(frames, 0);
   for (int start = 0; start < frames; start += batch) {
     const int count = std::min(batch, frames - start);
     // One frame of halo on each side, for the central difference at the batch's edges.
@@ -124,7 +126,8 @@ absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const BodyModelTensors& body
     SMD_ASSIGN_OR_RETURN(BodyForwardOutput out, body.Forward(shape, pose, translation));
     const torch::Tensor vertices = out.vertices.contiguous();  // [posed, N, 3]
     TrackSpan(vertices.data_ptr<float>(), posed, body.num_vertices(), start - lo,
-              start - lo + count, clip.fps, &track.height[start], &track.speed[start]);
+              start - lo + count, clip.fps, &track.height[start], &track.speed[start],
+              &track.vertex[start]);
   }
   return track;
 }
@@ -139,8 +142,10 @@ absl::StatusOr<LowestVertexTrack> TrackLowestVertex(const MeshMotion& motion) {
   LowestVertexTrack track;
   track.height.resize(motion.num_frames());
   track.speed.resize(motion.num_frames());
+  track.vertex.resize(motion.num_frames());
   TrackSpan(motion.vertices.data(), motion.num_frames(), motion.num_vertices(), 0,
-            motion.num_frames(), motion.fps, track.height.data(), track.speed.data());
+            motion.num_frames(), motion.fps, track.height.data(), track.speed.data(),
+            track.vertex.data());
   return track;
 }
 
@@ -211,7 +216,7 @@ std::vector<float> ContactGroundShift(const LowestVertexTrack& track, double fps
   double sum = 0;
   for (int f = 0; f < frames; ++f) {
     // Never below the ground: the shift may lift a frame, not sink it.
-    shift[f] = std::min(shift[f], track.height[f]);
+    if (options.lift_below_ground) shift[f] = std::min(shift[f], track.height[f]);
     sum += shift[f];
     if (f > 0) report->max_step = std::max(report->max_step, std::abs(shift[f] - shift[f - 1]));
   }

@@ -54,6 +54,7 @@ struct LowestVertexTrack {
   // a planted foot's lowest vertex also moves up and down as the foot rolls from heel to
   // toe and with the retargeting error (by up to 1.5 m/s in a run at 20 fps).
   std::vector<float> speed;
+  std::vector<int> vertex;  // [F] index of the frame's lowest vertex
 };
 
 // Poses every frame of `clip` on `body` (clip.shape as the shape) in batches of
@@ -85,6 +86,9 @@ struct ContactGroundingOptions {
   // visible bounce of the root (the no-penetration lift after it can still step). 0
   // disables the smoothing.
   double smoothing_seconds = 0.1;
+  // Lift every frame whose lowest vertex would be below y = 0 onto it (by the root).
+  // Retargeting turns it off and first raises sinking feet by bending their legs.
+  bool lift_below_ground = true;
 };
 
 struct ContactGroundingReport {
@@ -102,9 +106,11 @@ struct ContactGroundingReport {
 // frame whose lowest vertex would then be below y = 0 is lifted onto it (no ground
 // penetration in any frame). With no
 // contact frame at all, the constant shift of GroundClip(options.ground_percentile) is
-// applied. Deterministic. Not yet smooth everywhere: where the lift follows a landing
-// foot the shift can change by several cm between frames (ContactGroundingReport::
-// max_step reports it); removing that needs leg IK rather than a root-only correction. Errors as TrackLowestVertex; clip is unchanged on failure.
+// applied. Deterministic. Not smooth everywhere: where the lift follows a landing foot
+// the shift can change by several cm between frames (ContactGroundingReport::max_step
+// reports it). RetargetBvh therefore turns lift_below_ground off and raises such feet by
+// leg IK first (core/motion/bvh_retarget.h). Errors as TrackLowestVertex; clip is
+// unchanged on failure.
 absl::StatusOr<ContactGroundingReport> GroundClipAtContacts(const BodyModelTensors& body,
                                                             const ContactGroundingOptions& options,
                                                             MotionClip* clip);

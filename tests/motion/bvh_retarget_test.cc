@@ -500,11 +500,10 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
       if (!uneven_terrain) {
         EXPECT_NEAR(check.lowest_median, 0.0f, 0.02f) << path;
       }
-      // KNOWN DEFECT: the per-frame root correction still steps by 1-7 cm between 20 fps
-      // frames (12 cm on 08_07, an exaggerated stride), where it follows the
-      // no-penetration lift of a landing foot; a root-only correction cannot do better,
-      // that needs leg IK. Pinned so it cannot get worse.
-      EXPECT_LT(report.max_ground_step, 0.25) << path;
+      // The root's correction is smooth: landing feet are raised by leg IK, not by
+      // lifting the body, and it changes by at most 1.4 cm between 20 fps frames on
+      // both bodies (3-22 cm when the root alone was lifted).
+      EXPECT_LT(report.max_ground_step, 0.02) << path;
     }
     min_height = std::min(min_height, check.height);
     max_height = std::max(max_height, check.height);

@@ -309,6 +309,8 @@ TEST(ProceduralMotion, GaitBoundsHoldForRealCapture) {
     RetargetOptions options;
     options.fps = 20;
     options.drop_first_frame = *mapping == &mappings[0];  // as the CMU import tests
+    // The performers' own legs: no grounding leg IK (it adds up to ~0.02 rad of accel).
+    options.contact.lift_below_ground = false;
     absl::StatusOr<MotionClip> clip = RetargetBvh(*bvh, fx.body, **mapping, options);
     ASSERT_TRUE(clip.ok()) << path << ": " << clip.status();
     const int trim = 3, n = clip->num_frames() - 2 * trim;
