@@ -9,21 +9,13 @@
 #include <Eigen/Geometry>
 
 #include "absl/strings/str_cat.h"
+#include "core/motion/axis_angle.h"
 #include "core/motion/clip_grounding.h"
 #include "core/motion/motion_descriptions.h"
 #include "core/util/status_macros.h"
 
 namespace smd {
 namespace {
-
-// Axis-angle of a unit quaternion, the short way round (angle in [0, pi]).
-Eigen::Vector3d QuaternionToAxisAngle(Eigen::Quaterniond q) {
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  const Eigen::Vector3d xyz = q.vec();
-  const double s = xyz.norm();
-  if (s < 1e-12) return 2.0 * xyz;  // first-order: angle ~ 2 |xyz|
-  return (2.0 * std::atan2(s, q.w()) / s) * xyz;
-}
 
 // The target's rest joints [J, 3] for `shape`: regressor . (template + shapedirs . shape).
 std::vector<Eigen::Vector3d> RestJoints(const BodyModel& body, const std::vector<float>& shape) {
@@ -42,12 +34,6 @@ std::vector<Eigen::Vector3d> RestJoints(const BodyModel& body, const std::vector
     }
   }
   return joints;
-}
-
-Eigen::Quaterniond AxisAngleToQuaternion(const Eigen::Vector3d& r) {
-  const double angle = r.norm();
-  if (angle < 1e-12) return Eigen::Quaterniond::Identity();
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, r / angle));
 }
 
 // The leg above joint j as (hip, knee, ankle): going up from j, the first joint whose
@@ -85,8 +71,10 @@ absl::Status RaiseSinkingFeet(const BodyModel& body, const BodyModelTensors& ten
                               MotionClip* clip) {
   const std::vector<Eigen::Vector3d> rest = RestJoints(body, clip->shape);
   const int num_joints = body.num_joints();
-  for (int pass = 0; pass < 2; ++pass) {
+  bool raised = true;
+  for (int pass = 0; pass < 2 && raised; ++pass) {
     SMD_ASSIGN_OR_RETURN(const LowestVertexTrack track, TrackLowestVertex(tensors, *clip));
+    raised = false;  // a second pass only if this one raised a leg
     for (int f = 0; f < clip->num_frames(); ++f) {
       const double depth = -track.height[f];
       if (!(depth > 1e-4)) continue;
@@ -136,6 +124,7 @@ absl::Status RaiseSinkingFeet(const BodyModel& body, const BodyModelTensors& ten
         clip->joint_rotations.block<1, 3>(f, 3 * leg[i]) =
             QuaternionToAxisAngle(locals[i].normalized()).cast<float>().transpose();
       }
+      raised = true;
     }
   }
   return absl::OkStatus();
@@ -287,12 +276,10 @@ absl::StatusOr<MotionClip> RetargetBvh(const BvhMotion& bvh, const BodyModel& bo
           clip.root_translation(f, 1) -= std::min(0.0f, left.height[f]);
         }
       }
-      for (int f = 0; f < clip.num_frames(); ++f) {
-        const double d = before(f, 1) - clip.root_translation(f, 1);
-        shift += d / clip.num_frames();
-        if (f > 0) {
-          max_step = std::max(max_step, std::abs(d - (before(f - 1, 1) - clip.root_translation(f - 1, 1))));
-        }
+      const Eigen::VectorXf lowered = before.col(1) - clip.root_translation.col(1);
+      shift = lowered.mean();
+      for (int f = 1; f < lowered.size(); ++f) {
+        max_step = std::max<double>(max_step, std::abs(lowered(f) - lowered(f - 1)));
       }
     } else {
       SMD_ASSIGN_OR_RETURN(const float s, GroundClip(*tensors, options.ground_percentile, &clip));

@@ -5,24 +5,10 @@
 
 #include <Eigen/Geometry>
 
+#include "core/motion/axis_angle.h"
+
 namespace smd {
 namespace data_internal {
-namespace {
-
-Eigen::Quaterniond FromAxisAngle(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  if (angle < 1e-12) return Eigen::Quaterniond(1, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
-  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle));
-}
-
-Eigen::Vector3d ToAxisAngle(Eigen::Quaterniond q) {
-  if (q.w() < 0) q.coeffs() = -q.coeffs();
-  const double s = q.vec().norm();
-  if (s < 1e-12) return 2.0 * q.vec();
-  return (2.0 * std::atan2(s, q.w()) / s) * q.vec();
-}
-
-}  // namespace
 
 MotionClip ResampleClip(const MotionClip& clip, double fps) {
   MotionClip out = clip;
@@ -44,11 +30,11 @@ MotionClip ResampleClip(const MotionClip& clip, double fps) {
         clip.root_translation.row(b) * static_cast<float>(t);
     for (int j = 0; j < joints; ++j) {
       const Eigen::Quaterniond qa =
-          FromAxisAngle(clip.joint_rotations.block<1, 3>(a, 3 * j).transpose().cast<double>());
+          AxisAngleToQuaternion(clip.joint_rotations.block<1, 3>(a, 3 * j).transpose().cast<double>());
       const Eigen::Quaterniond qb =
-          FromAxisAngle(clip.joint_rotations.block<1, 3>(b, 3 * j).transpose().cast<double>());
+          AxisAngleToQuaternion(clip.joint_rotations.block<1, 3>(b, 3 * j).transpose().cast<double>());
       out.joint_rotations.block<1, 3>(f, 3 * j) =
-          ToAxisAngle(qa.slerp(t, qb)).cast<float>().transpose();
+          QuaternionToAxisAngle(qa.slerp(t, qb)).cast<float>().transpose();
     }
   }
   return out;

@@ -55,6 +55,7 @@ GaitParams MakeParams(const Subject& s, const MotionVariation& v, float duration
   // Equal Froude number v^2 / (g l) means dynamically similar gaits: speed grows with
   // sqrt(leg length). Heavier-than-size bodies choose lower Froude numbers.
   const float asked = (run ? 1.0f : 0.22f) * v.speed * s.mass_factor * s.mass_factor;
+  const float min_froude = run ? 0.4f : 0.05f, max_froude = run ? 2.2f : 0.42f;
   float froude = asked;
   // The heading follows a SmootherStep, whose peak rate is 15/8 of its mean.
   const float span = std::max(v.turn_end - v.turn_start, 1e-3f) * duration;
@@ -63,9 +64,8 @@ GaitParams MakeParams(const Subject& s, const MotionVariation& v, float duration
     const float max_speed = (run ? kMaxRunTurnAccel : kMaxWalkTurnAccel) / peak_rate;
     froude = std::min(froude, max_speed * max_speed / (kGravity * l));
   }
-  froude = std::clamp(froude, run ? 0.4f : 0.05f, run ? 2.2f : 0.42f);
-  *pace = froude < std::clamp(asked, run ? 0.4f : 0.05f, run ? 2.2f : 0.42f)
-              ? v.speed * froude / asked : 0.0f;
+  froude = std::clamp(froude, min_froude, max_froude);
+  *pace = froude < std::clamp(asked, min_froude, max_froude) ? v.speed * froude / asked : 0.0f;
   p.top_speed = std::sqrt(froude * kGravity * l);
   // Step length relative to leg length grows with speed (slower cadence growth):
   // walking 0.78 l at Fr 0.25, running 1.1 l at Fr 1.
