@@ -12,7 +12,7 @@ work="${SMD_WORK_DIR:-out/default-model}"
 mkdir -p "$work"
 
 if [[ ! -f "$work/data/manifest.json" ]]; then
-  "$smd" data build --source procedural --subjects 100 --clips 2000 --seed 1 --mirror --k 256 \
+  "$smd" data build --source procedural --subjects 500 --clips 5000 --seed 1 --mirror --k 256 \
     --threads 2 --out "$work/data"
 fi
 if [[ ! -f "$work/shape/shape.smdshape" ]]; then

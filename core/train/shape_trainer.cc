@@ -47,12 +47,45 @@ torch::Tensor MeshLoss(const torch::Tensor& decoded, const torch::Tensor& tpose,
   return CanonicalMeshLoss(decoded.unsqueeze(1), tpose.unsqueeze(1), one_frame, num_vertices);
 }
 
+// A random posed mesh [k, 3] of `subject`: a random frame of one of its windows, or one of
+// its stored posed meshes if it has no windows.
+torch::Tensor RandomPose(const MotionTrainingSet& set, const TrainingSubject& subject,
+                         const std::vector<int>& windows, std::mt19937_64& rng) {
+  if (windows.empty()) {
+    return subject.posed[std::uniform_int_distribution<int64_t>(0, subject.posed.size(0) - 1)(rng)];
+  }
+  const torch::Tensor& rows =
+      set.samples()[windows[std::uniform_int_distribution<size_t>(0, windows.size() - 1)(rng)]].rows;
+  const int64_t frame = std::uniform_int_distribution<int64_t>(0, rows.size(0) - 1)(rng);
+  return rows[frame].slice(0, 0, set.k());
+}
+
+// The held-out subjects, each with frames of its own windows (every 20th, at most 12)
+// after its stored posed meshes, so that validation measures invariance to the poses of
+// motion and not only to the stored ones.
+absl::StatusOr<std::vector<TrainingSubject>> HeldOutSubjects(const Dataset& dataset, int k) {
+  SMD_ASSIGN_OR_RETURN(MotionTrainingSet set, MotionTrainingSet::Load(dataset, "val", k));
+  std::vector<TrainingSubject> subjects = set.subjects();
+  std::vector<std::vector<torch::Tensor>> frames(subjects.size());
+  for (const TrainingSample& sample : set.samples()) {
+    std::vector<torch::Tensor>& f = frames[sample.subject];
+    for (int64_t i = 0; i < sample.rows.size(0) && f.size() < 12; i += 20) {
+      f.push_back(sample.rows[i].slice(0, 0, k));
+    }
+  }
+  for (size_t i = 0; i < subjects.size(); ++i) {
+    if (!frames[i].empty()) subjects[i].posed = torch::cat({subjects[i].posed, torch::stack(frames[i])});
+  }
+  return subjects;
+}
+
 struct Evaluation {
   double reconstruction_mm = 0, same = 0, other = 0;
 };
 
 // Held-out subjects: T-pose reconstruction from each posed mesh (RMS vertex error, mm), and
-// embedding distances between two poses of a body and between bodies.
+// embedding distances between two poses of a body (its first and last posed mesh) and
+// between bodies.
 Evaluation Evaluate(ShapeModel& model, const std::vector<TrainingSubject>& subjects,
                     int num_vertices, const torch::Device& device) {
   torch::NoGradGuard no_grad;
@@ -69,7 +102,7 @@ Evaluation Evaluate(ShapeModel& model, const std::vector<TrainingSubject>& subje
     error += (out - tpose).square().sum({1, 2}).div(num_vertices).sqrt().sum().item<double>();
     meshes += posed.size(0);
     first.push_back(z[0]);
-    second.push_back(z[posed.size(0) > 1 ? 1 : 0]);
+    second.push_back(z[posed.size(0) - 1]);
   }
   e.reconstruction_mm = 1000.0 * error / std::max<int64_t>(1, meshes);
   torch::Tensor a = torch::stack(first), b = torch::stack(second);
@@ -87,10 +120,18 @@ absl::StatusOr<ShapeTrainReport> TrainShapeModel(const ShapeTrainConfig& c,
   SMD_RETURN_IF_ERROR(ValidateShapeTrainConfig(c));
   SMD_ASSIGN_OR_RETURN(Dataset dataset, OpenDataset(c.dataset));
   const DatasetManifest& m = dataset.manifest();
-  SMD_ASSIGN_OR_RETURN(std::vector<TrainingSubject> train,
-                       MotionTrainingSet::LoadSubjects(dataset, "train", c.model.k));
-  absl::StatusOr<std::vector<TrainingSubject>> val =
-      MotionTrainingSet::LoadSubjects(dataset, "val", c.model.k);
+  // The posed meshes are every frame of the subjects' training windows, not only the few
+  // the dataset keeps per subject (4 by default): from those 640 poses alone the encoder
+  // gave one body in an unfamiliar pose another identity, and generated motions are
+  // nothing but unfamiliar poses.
+  SMD_ASSIGN_OR_RETURN(MotionTrainingSet train_set,
+                       MotionTrainingSet::Load(dataset, "train", c.model.k));
+  const std::vector<TrainingSubject>& train = train_set.subjects();
+  std::vector<std::vector<int>> windows_of(train.size());
+  for (size_t i = 0; i < train_set.samples().size(); ++i) {
+    windows_of[train_set.samples()[i].subject].push_back(static_cast<int>(i));
+  }
+  absl::StatusOr<std::vector<TrainingSubject>> val = HeldOutSubjects(dataset, c.model.k);
   if (!val.ok()) val = train;  // tiny datasets: evaluate on the training subjects
   SMD_ASSIGN_OR_RETURN(NormalizationStats stats, dataset.ReadStats());
   std::filesystem::create_directories(c.out);
@@ -128,7 +169,7 @@ absl::StatusOr<ShapeTrainReport> TrainShapeModel(const ShapeTrainConfig& c,
       for (int i = 0; i < N; ++i) {
         const TrainingSubject& s = train[order[i]];
         tposes.push_back(s.tpose);
-        poses.push_back(s.posed[std::uniform_int_distribution<int64_t>(0, s.posed.size(0) - 1)(rng)]);
+        poses.push_back(RandomPose(train_set, s, windows_of[order[i]], rng));
       }
       torch::Tensor tpose = torch::stack(tposes).to(device), posed = torch::stack(poses).to(device);
       const double progress = static_cast<double>(step) / c.steps;

@@ -2,7 +2,8 @@
 // subjects and writes `out/shape.smdshape` for `smd train`.
 //
 // Each step takes `bodies_per_batch` distinct training subjects, each in its T-pose and in
-// one of its posed meshes (canonical coefficients, core/data/dataset_format.h), and
+// a random frame of one of its training windows (canonical coefficients,
+// core/data/dataset_format.h; a subject without windows uses its stored posed meshes), and
 // minimises
 //
 //   L = mesh_weight * L_mesh + contrast_weight * L_contrast

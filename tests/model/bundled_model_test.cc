@@ -11,6 +11,8 @@
 #include "core/body/poses.h"
 #include "core/body/procedural_body.h"
 #include "core/eval/physical_metrics.h"
+#include "core/eval/reference_motion.h"
+#include "core/eval/shape_consistency.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 #include "core/motion/clip_grounding.h"
@@ -92,6 +94,34 @@ TEST(BundledModel, ShapeEncoderSeparatesBodiesNotPoses) {
   // happen to be close to the first).
   EXPECT_LT(same_sum, other_sum) << same_sum / trials << " vs " << other_sum / trials;
   EXPECT_GE(closer, trials - 1);
+}
+
+// Through real motion too (the procedural library's own clips on new bodies, the floor of
+// `smd eval shape`): every frame maps close to its own body's T-pose, and much closer than
+// to another new body's.
+TEST(BundledModel, ShapeEncoderKeepsIdentityThroughRealMotion) {
+  Bundled* b = Shared();
+  ASSERT_NE(b, nullptr);
+  ShapeConsistencyMeter own(&b->bundle.shape, b->bundle.basis), other(&b->bundle.shape, b->bundle.basis);
+  const std::vector<std::string> actions = {"walk", "sit_down_stand_up", "crawl", "jumping_jacks"};
+  auto centred = [&](const Vertices& v) {
+    torch::Tensor t = torch::from_blob(const_cast<float*>(v.data()), {v.rows(), 3}, torch::kFloat32).clone();
+    return t - b->bundle.body.joint_regressor[0].to(torch::kCPU).matmul(t);
+  };
+  for (uint32_t s = 0; s < actions.size(); ++s) {
+    const uint32_t seed = 7100 + s;
+    absl::StatusOr<torch::Tensor> c = ProceduralMotionCoefficients(
+        b->body, *b->tensors, b->bundle.basis, actions[s], RandomShape(b->body, seed), 40, 11 + s);
+    ASSERT_TRUE(c.ok()) << c.status();
+    own.Add(*c, centred(NewBody(*b, seed, TPose(b->body.num_joints()))));
+    other.Add(*c, centred(NewBody(*b, seed + 100, TPose(b->body.num_joints()))));
+  }
+  const ShapeConsistency mine = own.Result(), theirs = other.Result();
+  std::printf("real motion: within %.1f mm, own T-pose %.1f mm, another body's %.1f mm\n",
+              mine.within_mm.mean, mine.target_mm.mean, theirs.target_mm.mean);
+  EXPECT_LT(mine.within_mm.mean, 30);
+  EXPECT_LT(mine.target_mm.mean, 30);
+  EXPECT_LT(2 * mine.target_mm.mean, theirs.target_mm.mean);
 }
 
 // "a person walks forward" on a new body: the body stays upright and above the ground.

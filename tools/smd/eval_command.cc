@@ -8,6 +8,10 @@
 // not use, each in `--poses` poses (the first a T-pose, the others random), so the shape
 // encoder sees targets in arbitrary poses as in the paper. Conditions cycle through the
 // model's actions. Everything is seeded: the same flags give the same numbers.
+//
+// Shape consistency is also measured on real motion: for each generated sequence, the
+// procedural motion library's own clip of that action on that body, through the same
+// shape autoencoder (core/eval/reference_motion.h): what a perfect generator would score.
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -21,6 +25,7 @@
 #include "core/body/poses.h"
 #include "core/body/procedural_body.h"
 #include "core/eval/physical_metrics.h"
+#include "core/eval/reference_motion.h"
 #include "core/eval/shape_consistency.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
@@ -85,6 +90,7 @@ absl::Status RunEval(const EvalArgs& args) {
   options.guidance = {args.guidance_dynamic, args.guidance_shape};
   MotionGenerator generator(&bundle);
   ShapeConsistencyMeter meter(&bundle.shape, bundle.basis);
+  ShapeConsistencyMeter real_meter(&bundle.shape, bundle.basis);  // real motion, same bodies
   PhysicalSums all, grounded, locked;  // the model's own output, grounded, and feet locked too
   std::map<std::string, PhysicalSums> per_action;
   const int k = bundle.config.k;
@@ -122,13 +128,18 @@ absl::Status RunEval(const EvalArgs& args) {
     locked.Add(l);
     torch::Tensor v = torch::from_blob(target.data(), {target.rows(), 3}, torch::kFloat32).clone();
     torch::Tensor pelvis = bundle.body.joint_regressor[0].to(torch::kCPU).matmul(v);
-    meter.Add(x0.slice(0, 0, x0.size(0)).slice(1, 0, k), v - pelvis);
+    meter.Add(x0.slice(1, 0, k), v - pelvis);
+    SMD_ASSIGN_OR_RETURN(torch::Tensor real,
+                         ProceduralMotionCoefficients(body, tensors, bundle.basis, action, shape,
+                                                      args.frames, 50000u + 1000u * args.seed + s));
+    real_meter.Add(real, v - pelvis);
     if ((s + 1) % 10 == 0 || s + 1 == args.sequences) {
       spdlog::info("evaluated {}/{} sequences", s + 1, args.sequences);
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const ShapeConsistency sc = meter.Result();
+  const ShapeConsistency real = real_meter.Result();
 
   std::printf("model: %s\n", args.model.c_str());
   std::printf("sequences: %d (%d new bodies x %d poses, actions cycled), %s-%d, guidance %.2f/%.2f, "
@@ -140,6 +151,9 @@ absl::Status RunEval(const EvalArgs& args) {
   std::printf("  against the target  %7.2f +- %.2f\n", sc.target_mm.mean, sc.target_mm.std);
   std::printf("  basis compression   %7.2f +- %.2f   (k = %d)\n", sc.compression_mm.mean,
               sc.compression_mm.std, k);
+  std::printf("  real motion of the same bodies and actions (the shape encoder's floor):\n");
+  std::printf("    within a sequence %7.2f +- %.2f\n", real.within_mm.mean, real.within_mm.std);
+  std::printf("    against the target%7.2f +- %.2f\n", real.target_mm.mean, real.target_mm.std);
   std::printf("\nphysical metrics (mm, mean over sequences; contact within 5 mm):\n");
   std::printf("  %-20s %9s %11s %9s %9s\n", "action", "penetr.", "max penetr.", "floating", "skating");
   auto row = [](const std::string& name, const PhysicalSums& p) {
@@ -163,6 +177,9 @@ absl::Status RunEval(const EvalArgs& args) {
         {"within", {sc.within_mm.mean, sc.within_mm.std}},
         {"target", {sc.target_mm.mean, sc.target_mm.std}},
         {"compression", {sc.compression_mm.mean, sc.compression_mm.std}}};
+    j["shape_consistency_mm_real_motion"] = {
+        {"within", {real.within_mm.mean, real.within_mm.std}},
+        {"target", {real.target_mm.mean, real.target_mm.std}}};
     j["physical_mm"] = all.Json();
     j["physical_mm_grounded"] = grounded.Json();
     j["physical_mm_grounded_locked"] = locked.Json();
