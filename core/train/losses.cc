@@ -1,5 +1,9 @@
 #include "core/train/losses.h"
 
+#include <string>
+
+#include "core/body/body_forward.h"
+
 namespace smd {
 namespace {
 
@@ -9,7 +13,20 @@ torch::Tensor MaskedFrameMean(const torch::Tensor& per_frame, const torch::Tenso
   return (per_frame * m).sum() / m.sum().clamp_min(1.0);
 }
 
+// World positions [B, F, n, 3] of the sole vertices: R (U_feet C) + P.
+torch::Tensor SoleWorldPositions(const torch::Tensor& rows, const torch::Tensor& foot_basis, int k) {
+  torch::Tensor canonical = torch::matmul(foot_basis, rows.slice(2, 0, k));  // [B, F, n, 3]
+  absl::StatusOr<torch::Tensor> r = AxisAngleToMatrix(rows.select(2, k));   // [B, F, 3, 3]
+  TORCH_CHECK(r.ok(), std::string(r.status().message()));
+  return torch::matmul(canonical, r->transpose(-1, -2)) + rows.select(2, k + 1).unsqueeze(2);
+}
+
 }  // namespace
+
+torch::Tensor FootBasis(const torch::Tensor& basis, const std::vector<int>& feet) {
+  torch::Tensor index = torch::tensor(std::vector<int64_t>(feet.begin(), feet.end()), torch::kInt64);
+  return basis.index_select(0, index.to(basis.device()));
+}
 
 torch::Tensor CoefficientWeights(const Normalizer& normalizer) {
   torch::Tensor var = normalizer.std().slice(0, 0, normalizer.k()).square();
@@ -25,7 +42,7 @@ torch::Tensor CanonicalMeshLoss(const torch::Tensor& pred, const torch::Tensor& 
 LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target_n,
                         const torch::Tensor& mask, const Normalizer& normalizer,
                         const torch::Tensor& coefficient_weights, int num_vertices,
-                        const LossWeights& weights) {
+                        const LossWeights& weights, const torch::Tensor& foot_basis) {
   const int k = normalizer.k();
   LossTerms l;
   torch::Tensor err_n = pred_n - target_n;
@@ -47,9 +64,16 @@ LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target
   torch::Tensor pair_mask = mask.slice(1, 1).logical_and(mask.slice(1, 0, -1));
   l.residual = MaskedFrameMean(dp.square().mean(2), pair_mask);
 
+  l.foot = torch::zeros({}, err_n.options());
+  if (foot_basis.defined() && foot_basis.size(0) > 0) {
+    torch::Tensor w = SoleWorldPositions(pred, foot_basis, k), v = SoleWorldPositions(target, foot_basis, k);
+    torch::Tensor dw = (w.slice(1, 1) - w.slice(1, 0, -1)) - (v.slice(1, 1) - v.slice(1, 0, -1));
+    l.foot = MaskedFrameMean(dw.square().mean({2, 3}), pair_mask);
+  }
+
   l.total = weights.diffusion * l.diffusion + weights.coefficient * l.coefficient +
             weights.mesh * l.mesh + weights.position * l.position +
-            weights.residual * l.residual;
+            weights.residual * l.residual + weights.foot * l.foot;
   return l;
 }
 

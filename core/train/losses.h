@@ -18,10 +18,17 @@
 //                     (Parseval): computed from the coefficients without decoding
 //   L_pos   (Eq. 18)  mean (R - Rhat)^2 + (P - Phat)^2, radians and metres
 //   L_res   (Eq. 19)  mean ((P_i - P_i-1) - (Phat_i - Phat_i-1))^2 over valid frame pairs
+//   L_foot  (not in the paper) mean over valid frame pairs and sole vertices of
+//                     |(W_i - W_i-1) - (What_i - What_i-1)|^2 with W = R (U_feet C) + P the
+//                     world position of the feet's sole vertices: the feet move as the
+//                     data's do, so a planted foot stays planted. L_res does this for the
+//                     root only; without it a foot can slide while the root is right
 //   L       (Eq. 20)  lambda_d L_diff + lambda_c L_coef + lambda_m L_mesh + lambda_p L_pos
-//                     + lambda_r L_res
+//                     + lambda_r L_res + lambda_f L_foot
 #ifndef SMD_CORE_TRAIN_LOSSES_H_
 #define SMD_CORE_TRAIN_LOSSES_H_
+
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -35,18 +42,24 @@ struct LossWeights {  // Table 1
   // Weight of each of the two root rows in L_diff relative to one coefficient row. Not in
   // the paper: with k = 256 coefficient rows the trajectory would be under 1 % of L_diff.
   float root_rows = 1;
+  float foot = 0;  // L_foot; 0 in Table 1
 };
 
 struct LossTerms {
-  torch::Tensor diffusion, coefficient, mesh, position, residual, total;  // scalars
+  torch::Tensor diffusion, coefficient, mesh, position, residual, foot, total;  // scalars
 };
 
 // pred_n, target_n: [B, F, k + 2, 3] normalised model rows; mask [B, F] bool; coefficient_weights
-// [k, 3] (CoefficientWeights); num_vertices: N of the body the basis belongs to.
+// [k, 3] (CoefficientWeights); num_vertices: N of the body the basis belongs to;
+// foot_basis: [n, k] the basis rows of the sole vertices (FootBasis), or undefined, which
+// makes L_foot 0.
 LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target_n,
                         const torch::Tensor& mask, const Normalizer& normalizer,
                         const torch::Tensor& coefficient_weights, int num_vertices,
-                        const LossWeights& weights);
+                        const LossWeights& weights, const torch::Tensor& foot_basis = {});
+
+// The rows [n, k] of `basis` [N, k] at the sole vertices `feet` (indices into N).
+torch::Tensor FootBasis(const torch::Tensor& basis, const std::vector<int>& feet);
 
 // w = std^2 / mean(std^2) over the coefficient rows of `normalizer`: [k, 3].
 torch::Tensor CoefficientWeights(const Normalizer& normalizer);

@@ -10,7 +10,7 @@ namespace {
 void BindWeights(JsonFields& f, LossWeights* w) {
   f.Float("diffusion", &w->diffusion).Float("coefficient", &w->coefficient);
   f.Float("mesh", &w->mesh).Float("position", &w->position).Float("residual", &w->residual);
-  f.Float("root_rows", &w->root_rows);
+  f.Float("root_rows", &w->root_rows).Float("foot", &w->foot);
 }
 
 void BindTrain(JsonFields& f, TrainConfig* c) {
@@ -69,6 +69,8 @@ absl::StatusOr<TrainConfig> TrainPreset(absl::string_view name) {
     c.weights.mesh = 100;
     // The two root rows count as 32 of the 258 rows of L_diff (see LossWeights).
     c.weights.root_rows = 16;
+    // L_foot (not in the paper) stays off: at 100 (L_res's weight, whose scale it shares)
+    // it cut the skating a lot but the walks stopped travelling (docs/MODEL.md).
     return c;
   }
   if (name == "paper") {

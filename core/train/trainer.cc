@@ -46,6 +46,7 @@ struct RunData {
   MotionTrainingSet train, val;
   Normalizer normalizer;
   torch::Tensor coefficient_weights;
+  torch::Tensor foot_basis;  // [n, k] the sole vertices' basis rows, for L_foot
   int num_vertices = 0;
   TextVocabulary vocabulary;
   std::shared_ptr<TorchScriptTextEncoder> external_text;  // optional
@@ -134,13 +135,14 @@ LossTerms StepLosses(RunData& run, Stae& stae, DynamicEncoder& dynamic,
   in.keep_shape = to_bool(keep_s);
   torch::Tensor pred = stae->forward(in);
   return ComputeLosses(pred, x0, mask, run.normalizer, run.coefficient_weights, run.num_vertices,
-                       c.weights);
+                       c.weights, run.foot_basis);
 }
 
 nlohmann::json LossJson(const LossTerms& l) {
   return {{"loss", l.total.item<double>()},       {"diffusion", l.diffusion.item<double>()},
           {"coefficient", l.coefficient.item<double>()}, {"mesh", l.mesh.item<double>()},
-          {"position", l.position.item<double>()}, {"residual", l.residual.item<double>()}};
+          {"position", l.position.item<double>()}, {"residual", l.residual.item<double>()},
+          {"foot", l.foot.item<double>()}};
 }
 
 double Validate(RunData& run, Networks& nets) {
@@ -262,6 +264,13 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
   run.normalizer = run.normalizer.WithRow(c.model.k + 1, velocity_mean, velocity_std).To(device);
   run.coefficient_weights = CoefficientWeights(run.normalizer);
   run.num_vertices = body.num_vertices();
+  if (c.weights.foot > 0) {
+    const BundleBody feet = BundleBody::FromBodyModel(body);
+    std::vector<int> soles = feet.left_foot;
+    soles.insert(soles.end(), feet.right_foot.begin(), feet.right_foot.end());
+    SMD_ASSIGN_OR_RETURN(torch::Tensor u, BasisTensor(basis, device, c.model.k));
+    run.foot_basis = FootBasis(u, soles);
+  }
   SMD_ASSIGN_OR_RETURN(run.schedule, NoiseSchedule::Cosine(c.diffusion_steps));
   absl::StatusOr<MotionTrainingSet> val = MotionTrainingSet::Load(dataset, "val", c.model.k);
   if (val.ok()) {
@@ -355,10 +364,10 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
         j["mean_loss"] = interval_loss / interval_count;
         j["it_per_s"] = interval_count / std::max(seconds, 1e-9);
         log.Write(j.dump());
-        bar.SetDetail(absl::StrFormat("loss %.4f (diff %.4f mesh %.2e pos %.2e res %.2e)",
+        bar.SetDetail(absl::StrFormat("loss %.4f (diff %.4f mesh %.2e pos %.2e res %.2e foot %.2e)",
                                       interval_loss / interval_count, l.diffusion.item<double>(),
                                       l.mesh.item<double>(), l.position.item<double>(),
-                                      l.residual.item<double>()));
+                                      l.residual.item<double>(), l.foot.item<double>()));
         report.final_loss = interval_loss / interval_count;
         interval_loss = 0;
         interval_count = 0;

@@ -151,18 +151,48 @@ TEST(Losses, ZeroForAPerfectPredictionAndBlindToPadding) {
   torch::Tensor target = torch::randn({2, 6, k + 2, 3});
   torch::Tensor mask = torch::ones({2, 6}, torch::kBool);
   mask[0].slice(0, 4).fill_(false);
-  LossTerms same = ComputeLosses(target, target, mask, n, CoefficientWeights(n), 100, {});
+  LossWeights w;
+  w.foot = 1;
+  const torch::Tensor feet = torch::randn({3, k});
+  LossTerms same = ComputeLosses(target, target, mask, n, CoefficientWeights(n), 100, w, feet);
   EXPECT_EQ(same.total.item<float>(), 0.0f);
   torch::Tensor pred = target + 0.1 * torch::randn_like(target);
-  LossTerms a = ComputeLosses(pred, target, mask, n, CoefficientWeights(n), 100, {});
+  LossTerms a = ComputeLosses(pred, target, mask, n, CoefficientWeights(n), 100, w, feet);
   torch::Tensor changed = pred.clone();
   changed[0].slice(0, 4).add_(50.0);  // only padded frames
-  LossTerms b = ComputeLosses(changed, target, mask, n, CoefficientWeights(n), 100, {});
+  LossTerms b = ComputeLosses(changed, target, mask, n, CoefficientWeights(n), 100, w, feet);
   EXPECT_GT(a.total.item<float>(), 0);
   EXPECT_FLOAT_EQ(a.total.item<float>(), b.total.item<float>());
-  for (const torch::Tensor& term : {a.diffusion, a.coefficient, a.mesh, a.position, a.residual}) {
+  for (const torch::Tensor& term :
+       {a.diffusion, a.coefficient, a.mesh, a.position, a.residual, a.foot}) {
     EXPECT_GT(term.item<float>(), 0);
   }
+}
+
+// L_foot compares how the soles move, not where they are: a body whose canonical mesh is
+// off by the same amount in every frame has feet that move as the data's, while a sole that
+// slides under a correct root does not.
+TEST(Losses, FootLossSeesSlidingSolesNotAConstantOffset) {
+  const int k = 4;
+  Normalizer n = *Normalizer::FromTensors(torch::zeros({k + 2, 3}), torch::ones({k + 2, 3}));
+  torch::manual_seed(2);
+  torch::Tensor target = torch::zeros({1, 6, k + 2, 3});  // a still body at the origin
+  target.slice(2, 0, k).copy_(torch::randn({k, 3}).expand({1, 6, k, 3}));
+  torch::Tensor mask = torch::ones({1, 6}, torch::kBool);
+  LossWeights w;
+  w.foot = 1;
+  const torch::Tensor feet = torch::eye(k).slice(0, 0, 2);  // "soles" = the first two rows
+  torch::Tensor offset = target.clone();
+  offset.slice(2, 0, k).add_(0.3);
+  LossTerms o = ComputeLosses(offset, target, mask, n, CoefficientWeights(n), 100, w, feet);
+  EXPECT_GT(o.mesh.item<float>(), 0);
+  EXPECT_NEAR(o.foot.item<float>(), 0, 1e-10);
+  torch::Tensor sliding = target.clone();
+  sliding.select(2, 0).add_(0.05 * torch::arange(6, torch::kFloat32).unsqueeze(1));  // row 0 moves
+  LossTerms s = ComputeLosses(sliding, target, mask, n, CoefficientWeights(n), 100, w, feet);
+  EXPECT_EQ(s.position.item<float>(), 0);
+  EXPECT_EQ(s.residual.item<float>(), 0);
+  EXPECT_NEAR(s.foot.item<float>(), 0.05f * 0.05f / 2, 1e-6);  // one of two soles, each axis
 }
 
 TEST(TrainConfig, PresetsAndStrictParsing) {
