@@ -13,6 +13,9 @@ torch::Tensor MaskedFrameMean(const torch::Tensor& per_frame, const torch::Tenso
   return (per_frame * m).sum() / m.sum().clamp_min(1.0);
 }
 
+// Frame-to-frame steps x_i - x_i-1 along the frame axis (1): [B, F - 1, ...].
+torch::Tensor FrameSteps(const torch::Tensor& x) { return x.slice(1, 1) - x.slice(1, 0, -1); }
+
 // World positions [B, F, n, 3] of the sole vertices: R (U_feet C) + P.
 torch::Tensor SoleWorldPositions(const torch::Tensor& rows, const torch::Tensor& foot_basis, int k) {
   torch::Tensor canonical = torch::matmul(foot_basis, rows.slice(2, 0, k));  // [B, F, n, 3]
@@ -60,14 +63,14 @@ LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target
   l.position = MaskedFrameMean(root_err.square().mean({2, 3}), mask);
 
   torch::Tensor p = pred.select(2, k + 1), q = target.select(2, k + 1);  // [B, F, 3]
-  torch::Tensor dp = (p.slice(1, 1) - p.slice(1, 0, -1)) - (q.slice(1, 1) - q.slice(1, 0, -1));
+  torch::Tensor dp = FrameSteps(p) - FrameSteps(q);
   torch::Tensor pair_mask = mask.slice(1, 1).logical_and(mask.slice(1, 0, -1));
   l.residual = MaskedFrameMean(dp.square().mean(2), pair_mask);
 
   l.foot = torch::zeros({}, err_n.options());
   if (foot_basis.defined() && foot_basis.size(0) > 0) {
     torch::Tensor w = SoleWorldPositions(pred, foot_basis, k), v = SoleWorldPositions(target, foot_basis, k);
-    torch::Tensor dw = (w.slice(1, 1) - w.slice(1, 0, -1)) - (v.slice(1, 1) - v.slice(1, 0, -1));
+    torch::Tensor dw = FrameSteps(w) - FrameSteps(v);
     l.foot = MaskedFrameMean(dw.square().mean({2, 3}), pair_mask);
   }
 
