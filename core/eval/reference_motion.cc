@@ -9,12 +9,12 @@
 
 namespace smd {
 
-absl::StatusOr<torch::Tensor> ProceduralMotionCoefficients(const BodyModel& body,
-                                                           const BodyModelTensors& tensors,
-                                                           const torch::Tensor& basis,
-                                                           const std::string& action,
-                                                           const Eigen::VectorXf& shape,
-                                                           int frames, uint32_t seed) {
+absl::StatusOr<ReferenceMotion> ProceduralReferenceMotion(const BodyModel& body,
+                                                          const BodyModelTensors& tensors,
+                                                          const torch::Tensor& basis,
+                                                          const std::string& action,
+                                                          const Eigen::VectorXf& shape,
+                                                          int frames, uint32_t seed) {
   SMD_ASSIGN_OR_RETURN(Action a, ParseAction(action));
   ProceduralClipSpec spec =
       SampleProceduralSpec(a, std::vector<float>(shape.data(), shape.data() + shape.size()), seed);
@@ -25,7 +25,12 @@ absl::StatusOr<torch::Tensor> ProceduralMotionCoefficients(const BodyModel& body
   torch::Tensor v = torch::from_blob(canon.vertices.data(),
                                      {canon.vertices.rows(), canon.vertices.cols() / 3, 3},
                                      torch::kFloat32);
-  return SpectralForwardTensor(basis.to(torch::kCPU), v);  // a new tensor: `canon` may go
+  ReferenceMotion out;
+  SMD_ASSIGN_OR_RETURN(out.coefficients,  // a new tensor: `canon` may go
+                       SpectralForwardTensor(basis.to(torch::kCPU), v));
+  out.root_translation = clip.root_translation;
+  out.fps = clip.fps;
+  return out;
 }
 
 }  // namespace smd

@@ -12,18 +12,25 @@
 // Shape consistency is also measured on real motion: for each generated sequence, the
 // procedural motion library's own clip of that action on that body, through the same
 // shape autoencoder (core/eval/reference_motion.h): what a perfect generator would score.
+// That clip's ground speed is reported next to the generated motion's, before and after
+// foot locking (core/eval/ground_speed.h): a walk that travels only by sliding its stance
+// feet loses its speed once they are held still.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "core/body/body_forward.h"
 #include "core/body/poses.h"
 #include "core/body/procedural_body.h"
+#include "core/eval/ground_speed.h"
 #include "core/eval/physical_metrics.h"
 #include "core/eval/reference_motion.h"
 #include "core/eval/shape_consistency.h"
@@ -50,6 +57,7 @@ struct EvalArgs {
   int steps = 50;
   float guidance_dynamic = 0.85f, guidance_shape = 0.7f;
   uint32_t seed = 1;
+  std::vector<std::string> actions;  // empty: all of the model's
   std::string json;
   std::string device = "cpu";
 };
@@ -71,6 +79,17 @@ struct PhysicalSums {
   }
 };
 
+// Ground speeds (m/s) of one action's sequences: the model's output, the same with its
+// feet locked, and the real clips of that action on the same bodies.
+struct SpeedSums {
+  double raw = 0, locked = 0, real = 0;
+  int count = 0;
+  double Mean(double sum) const { return sum / std::max(1, count); }
+  nlohmann::json Json() const {
+    return {{"generated", Mean(raw)}, {"generated_locked", Mean(locked)}, {"real", Mean(real)}};
+  }
+};
+
 absl::Status RunEval(const EvalArgs& args) {
   SMD_ASSIGN_OR_RETURN(c10::Device device, ParseDevice(args.device));
   SMD_ASSIGN_OR_RETURN(ModelBundle bundle, LoadModelBundle(args.model, device));
@@ -81,6 +100,13 @@ absl::Status RunEval(const EvalArgs& args) {
         bundle.body.body_model_id, "\""));
   }
   SMD_RETURN_IF_ERROR(CheckBundleTopology(bundle, body.TemplateMesh()));
+  const std::vector<std::string> actions = args.actions.empty() ? bundle.action_names : args.actions;
+  for (const std::string& a : actions) {
+    if (std::find(bundle.action_names.begin(), bundle.action_names.end(), a) == bundle.action_names.end()) {
+      return absl::InvalidArgumentError(absl::StrCat("--actions: \"", a, "\" is not one of the model's actions (",
+                                                     absl::StrJoin(bundle.action_names, ", "), ")"));
+    }
+  }
   SMD_ASSIGN_OR_RETURN(BodyModelTensors tensors, BodyModelTensors::Create(body, c10::Device(c10::kCPU)));
 
   GenerateOptions options;
@@ -93,6 +119,7 @@ absl::Status RunEval(const EvalArgs& args) {
   ShapeConsistencyMeter real_meter(&bundle.shape, bundle.basis);  // real motion, same bodies
   PhysicalSums all, grounded, locked;  // the model's own output, grounded, and feet locked too
   std::map<std::string, PhysicalSums> per_action;
+  std::map<std::string, SpeedSums> speeds;
   const int k = bundle.config.k;
   const auto start = std::chrono::steady_clock::now();
   for (int s = 0; s < args.sequences; ++s) {
@@ -102,12 +129,15 @@ absl::Status RunEval(const EvalArgs& args) {
     BodyPose pose = p == 0 ? TPose(body.num_joints()) : RandomPose(7000u + 100u * args.seed + p);
     pose.rotations.row(0).setZero();  // upright, facing +Z: targets' facing is taken as is
     SMD_ASSIGN_OR_RETURN(Vertices target, PoseVertices(tensors, shape, pose));
-    const std::string& action = bundle.action_names[s % bundle.action_names.size()];
+    const std::string& action = actions[s % actions.size()];
     SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, generator.ShapeEmbedding(target));
     SMD_ASSIGN_OR_RETURN(torch::Tensor z_d, generator.ActionEmbedding(action));
     options.seed = static_cast<uint64_t>(args.seed) * 1000003u + s;
     SMD_ASSIGN_OR_RETURN(torch::Tensor x0, generator.Generate(z_d, z_s, options));
     MeshMotion motion = ToMeshMotion(bundle, x0);
+    SpeedSums& speed = speeds[action];
+    speed.raw += GroundSpeed(motion.root_translation, motion.fps);
+    ++speed.count;
     SMD_ASSIGN_OR_RETURN(PhysicalMetrics m,
                          ComputePhysicalMetrics(motion.vertices, motion.num_vertices(),
                                                 {bundle.body.left_foot, bundle.body.right_foot}));
@@ -126,13 +156,15 @@ absl::Status RunEval(const EvalArgs& args) {
                          ComputePhysicalMetrics(motion.vertices, motion.num_vertices(),
                                                 {bundle.body.left_foot, bundle.body.right_foot}));
     locked.Add(l);
+    speed.locked += GroundSpeed(motion.root_translation, motion.fps);
     torch::Tensor v = torch::from_blob(target.data(), {target.rows(), 3}, torch::kFloat32).clone();
     torch::Tensor pelvis = bundle.body.joint_regressor[0].to(torch::kCPU).matmul(v);
     meter.Add(x0.slice(1, 0, k), v - pelvis);
-    SMD_ASSIGN_OR_RETURN(torch::Tensor real,
-                         ProceduralMotionCoefficients(body, tensors, bundle.basis, action, shape,
-                                                      args.frames, 50000u + 1000u * args.seed + s));
-    real_meter.Add(real, v - pelvis);
+    SMD_ASSIGN_OR_RETURN(ReferenceMotion real,
+                         ProceduralReferenceMotion(body, tensors, bundle.basis, action, shape,
+                                                   args.frames, 50000u + 1000u * args.seed + s));
+    real_meter.Add(real.coefficients, v - pelvis);
+    speed.real += GroundSpeed(real.root_translation, real.fps);
     if ((s + 1) % 10 == 0 || s + 1 == args.sequences) {
       spdlog::info("evaluated {}/{} sequences", s + 1, args.sequences);
     }
@@ -165,6 +197,11 @@ absl::Status RunEval(const EvalArgs& args) {
   row("all", all);
   row("all, grounded", grounded);          // after GroundMeshMotion
   row("all, grounded + locked", locked);   // and LockPlantedFeet: what smd generate writes
+  std::printf("\nground speed (m/s, mean over sequences; root path sampled every 0.5 s):\n");
+  std::printf("  %-20s %9s %9s %9s\n", "action", "generated", "locked", "real");
+  for (const auto& [name, v] : speeds) {
+    std::printf("  %-20s %9.2f %9.2f %9.2f\n", name.c_str(), v.Mean(v.raw), v.Mean(v.locked), v.Mean(v.real));
+  }
 
   if (!args.json.empty()) {
     nlohmann::json j;
@@ -184,6 +221,7 @@ absl::Status RunEval(const EvalArgs& args) {
     j["physical_mm_grounded"] = grounded.Json();
     j["physical_mm_grounded_locked"] = locked.Json();
     for (const auto& [name, sums] : per_action) j["physical_mm_per_action"][name] = sums.Json();
+    for (const auto& [name, v] : speeds) j["ground_speed_m_per_s"][name] = v.Json();
     SMD_RETURN_IF_ERROR(WriteFileAtomically(args.json, j.dump(2) + "\n"));
   }
   return absl::OkStatus();
@@ -207,6 +245,8 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d")->capture_default_str();
   cmd->add_option("--guidance-shape", args->guidance_shape, "s_s")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
+  cmd->add_option("--actions", args->actions, "only these actions (comma-separated); default all")
+      ->delimiter(',');
   cmd->add_option("--json", args->json, "also write the results as JSON");
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
   cmd->callback([args, exit_code] { ReportStatus(RunEval(*args), exit_code); });
