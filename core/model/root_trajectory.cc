@@ -1,6 +1,9 @@
 #include "core/model/root_trajectory.h"
 
+#include <Eigen/Geometry>
+
 #include "core/body/body_forward.h"
+#include "core/motion/axis_angle.h"
 
 namespace smd {
 namespace {
@@ -29,6 +32,22 @@ torch::Tensor ToRootVelocity(const torch::Tensor& rows) {
   torch::Tensor local = RotateAboutY(p - previous, -theta);
   torch::Tensor velocity = torch::stack({local.select(-1, 0), p.select(-1, 1), local.select(-1, 2)}, -1);
   return torch::cat({rows.narrow(-2, 0, root + 1), velocity.unsqueeze(-2)}, -2);
+}
+
+torch::Tensor FaceForward(const torch::Tensor& rows) {
+  const int64_t root = rows.size(-2) - 2;
+  torch::Tensor out = rows.contiguous().clone();
+  const float theta0 = HeadingAngle(out[0][root]).item<float>();
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(-theta0, Eigen::Vector3d::UnitY()));
+  torch::Tensor rotation = out.select(-2, root);  // [F, 3] view
+  auto r = rotation.accessor<float, 2>();
+  for (int64_t f = 0; f < out.size(0); ++f) {
+    const Eigen::Vector3d v = QuaternionToAxisAngle(
+        turn * AxisAngleToQuaternion(Eigen::Vector3d(r[f][0], r[f][1], r[f][2])));
+    for (int a = 0; a < 3; ++a) r[f][a] = static_cast<float>(v[a]);
+  }
+  out.select(-2, root + 1).copy_(RotateAboutY(out.select(-2, root + 1), torch::full({out.size(0)}, -theta0)));
+  return out;
 }
 
 torch::Tensor FromRootVelocity(const torch::Tensor& rows) {

@@ -33,6 +33,22 @@ torch::Tensor FromRootVelocity(const torch::Tensor& rows);
 // The heading θ [...] of axis-angle rotations [..., 3]: atan2 of the rotated +Z axis's x and z.
 torch::Tensor HeadingAngle(const torch::Tensor& axis_angle);
 
+// One window turned about +Y so that its first frame faces +Z (heading 0), as HumanML3D
+// canonicalises its motions: the root rotation rows become R_y(-θ_0) R_t and the
+// translation rows R_y(-θ_0) p_t. The coefficient rows (the root-removed mesh) and the
+// velocity form do not change.
+//
+// Why the trainer applies it to every crop: the dataset's motions start facing anywhere,
+// so at high noise the heading is unknowable, and the losses on world positions (L_pos,
+// L_res, L_foot integrate the velocity along the predicted heading) are then smallest
+// for a root that does not move. A model trained so predicts walks that barely travel
+// (0.17 m/s against the data's 1.5 m/s, the bundled model of 13 Dec 2026) whose stance
+// feet slide. With the first frame's heading fixed, only turns are uncertain.
+//
+// rows: [F, k + 2, 3] float32 on the CPU, positions form, frame 0 at x = z = 0 (the
+// turn is about the origin). Returns a new tensor.
+torch::Tensor FaceForward(const torch::Tensor& rows);
+
 }  // namespace smd
 
 #endif  // SMD_CORE_MODEL_ROOT_TRAJECTORY_H_

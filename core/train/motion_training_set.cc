@@ -124,7 +124,8 @@ MotionBatch MotionTrainingSet::SampleBatch(std::mt19937_64& rng, int batch, int 
     torch::Tensor origin = translation[0].clone();
     origin[1] = 0;
     translation.sub_(origin);
-    out.x0[b].slice(0, 0, length[b]).copy_(crop);
+    // And turn it to face +Z at its start (core/model/root_trajectory.h FaceForward says why).
+    out.x0[b].slice(0, 0, length[b]).copy_(FaceForward(crop));
     out.mask[b].slice(0, 0, length[b]).fill_(true);
     out.action[b] = s.action_id;
     out.subject.push_back(s.subject);

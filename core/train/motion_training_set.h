@@ -8,7 +8,9 @@
 // Batches crop each window to a random length in [min_frames, max_frames] at a random
 // offset, so the model sees variable lengths with padding; the crop's root translation is
 // re-centred on its first frame (x and z; the height is kept), as the dataset does for
-// whole windows (core/data/canonical_motion.h).
+// whole windows (core/data/canonical_motion.h), and the crop is turned about +Y to face
+// +Z at its first frame (FaceForward, core/model/root_trajectory.h), so a generated
+// motion starts facing +Z, the body model's forward.
 #ifndef SMD_CORE_TRAIN_MOTION_TRAINING_SET_H_
 #define SMD_CORE_TRAIN_MOTION_TRAINING_SET_H_
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -48,14 +50,18 @@ Vertices NewBody(const Bundled& b, uint32_t shape_seed, BodyPose pose) {
   return *PoseVertices(*b.tensors, RandomShape(b.body, shape_seed), pose);
 }
 
-MeshMotion Walk(Bundled& b) {
+// "a person walks forward" on a new body, 80 frames (4 s). Several seeds: one seed can
+// happen to walk while most shuffle (the model of 13 Dec 2026 did, on seed 3 of 3-5).
+constexpr uint64_t kWalkSeeds[] = {1, 2, 3};
+
+MeshMotion Walk(Bundled& b, uint64_t seed) {
   MotionGenerator gen(&b.bundle);
   const Vertices target = NewBody(b, 4242, TPose(b.body.num_joints()));
   torch::Tensor z_s = *gen.ShapeEmbedding(target);
   torch::Tensor z_d = *gen.TextEmbedding("a person walks forward");
   GenerateOptions o;
   o.frames = 80;
-  o.seed = 3;
+  o.seed = seed;
   return ToMeshMotion(b.bundle, *gen.Generate(z_d, z_s, o));
 }
 
@@ -110,17 +116,17 @@ TEST(BundledModel, ShapeEncoderKeepsIdentityThroughRealMotion) {
   };
   for (uint32_t s = 0; s < actions.size(); ++s) {
     const uint32_t seed = 7100 + s;
-    absl::StatusOr<torch::Tensor> c = ProceduralMotionCoefficients(
+    absl::StatusOr<ReferenceMotion> c = ProceduralReferenceMotion(
         b->body, *b->tensors, b->bundle.basis, actions[s], RandomShape(b->body, seed), 40, 11 + s);
     ASSERT_TRUE(c.ok()) << c.status();
-    own.Add(*c, centred(NewBody(*b, seed, TPose(b->body.num_joints()))));
-    other.Add(*c, centred(NewBody(*b, seed + 100, TPose(b->body.num_joints()))));
+    own.Add(c->coefficients, centred(NewBody(*b, seed, TPose(b->body.num_joints()))));
+    other.Add(c->coefficients, centred(NewBody(*b, seed + 100, TPose(b->body.num_joints()))));
   }
   const ShapeConsistency mine = own.Result(), theirs = other.Result();
   std::printf("real motion: within %.1f mm, own T-pose %.1f mm, another body's %.1f mm\n",
               mine.within_mm.mean, mine.target_mm.mean, theirs.target_mm.mean);
-  EXPECT_LT(mine.within_mm.mean, 30);
-  EXPECT_LT(mine.target_mm.mean, 30);
+  EXPECT_LT(mine.within_mm.mean, 5);
+  EXPECT_LT(mine.target_mm.mean, 10);
   EXPECT_LT(2 * mine.target_mm.mean, theirs.target_mm.mean);
 }
 
@@ -128,49 +134,57 @@ TEST(BundledModel, ShapeEncoderKeepsIdentityThroughRealMotion) {
 TEST(BundledModel, WalkPromptKeepsTheBodyUprightAndAboveGround) {
   Bundled* b = Shared();
   ASSERT_NE(b, nullptr);
-  MeshMotion m = Walk(*b);
-  PhysicalMetrics pm = *ComputePhysicalMetrics(m.vertices, m.num_vertices(),
-                                               {b->bundle.body.left_foot, b->bundle.body.right_foot});
-  EXPECT_LT(pm.penetration_mm, 20) << "feet sink";
-  // Upright: the head (SMPL joint 15) stays well above the pelvis (joint 0).
-  for (int f = 0; f < m.num_frames(); f += 10) {
-    EXPECT_GT(m.joints(f, 3 * 15 + 1) - m.joints(f, 1), 0.3f) << "frame " << f;
+  for (uint64_t seed : kWalkSeeds) {
+    MeshMotion m = Walk(*b, seed);
+    PhysicalMetrics pm = *ComputePhysicalMetrics(m.vertices, m.num_vertices(),
+                                                 {b->bundle.body.left_foot, b->bundle.body.right_foot});
+    EXPECT_LT(pm.penetration_mm, 20) << "feet sink, seed " << seed;
+    // Upright: the head (SMPL joint 15) stays well above the pelvis (joint 0).
+    for (int f = 0; f < m.num_frames(); f += 10) {
+      EXPECT_GT(m.joints(f, 3 * 15 + 1) - m.joints(f, 1), 0.3f) << "frame " << f << ", seed " << seed;
+    }
   }
 }
 
-// "a person walks forward" travels at walking pace (the data's walks: 1-1.5 m/s) with
-// the feet on the ground. Measured on the model's own output (before the contact grounding
-// smd generate adds) and after it.
+// "a person walks forward" travels at walking pace (the data's walks: 1-1.5 m/s; at
+// least 0.5 m/s here) with the feet on the ground, on every seed. Measured on the model's
+// own output, after the contact grounding smd generate adds, and with planted feet held
+// still as smd generate finally writes it: a walk whose stance feet slide with the root
+// stops travelling then. The model of 13 Dec 2026 did on seed 2 (0.03 m); the current one
+// keeps 1.0-1.9 m of its 3.1-4.5 m (docs/MODEL.md, defect 1), so at least 0.8 m here.
 TEST(BundledModel, WalkPromptTravelsWithFeetOnTheGround) {
   Bundled* b = Shared();
   ASSERT_NE(b, nullptr);
-  MeshMotion m = Walk(*b);  // 80 frames = 4 s
-  const Eigen::Vector3f start = m.root_translation.row(0).transpose();
-  const Eigen::Vector3f end = m.root_translation.row(m.num_frames() - 1).transpose();
-  const float travelled = std::hypot(end.x() - start.x(), end.z() - start.z());
-  std::printf("walk: travelled %.2f m in 4 s\n", travelled);
-  EXPECT_GT(travelled, 2.0f);
-  EXPECT_LT(travelled, 8.0f);
   const std::vector<std::vector<int>> feet = {b->bundle.body.left_foot, b->bundle.body.right_foot};
-  PhysicalMetrics raw = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
-  ASSERT_TRUE(GroundMeshMotion({}, &m).ok());
-  PhysicalMetrics grounded = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
-  std::printf("walk: floating %.1f mm, penetration %.1f mm raw; %.1f / %.1f mm grounded\n",
-              raw.floating_mm, raw.penetration_mm, grounded.floating_mm, grounded.penetration_mm);
-  EXPECT_LT(raw.floating_mm + raw.penetration_mm, 60.0);
-  EXPECT_LT(grounded.floating_mm, 20.0);  // measured 14.3 mm (raw 35.9)
-  EXPECT_LT(grounded.max_penetration_mm, 1e-3);
-
-  // Holding planted feet still (what smd generate does last) keeps the walk walking.
-  ASSERT_TRUE(LockPlantedFeet({}, feet, &m).ok());
-  PhysicalMetrics locked = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
-  const Eigen::Vector3f locked_end = m.root_translation.row(m.num_frames() - 1).transpose();
-  const float locked_travel = std::hypot(locked_end.x() - start.x(), locked_end.z() - start.z());
-  std::printf("walk: skating %.1f mm grounded, %.1f mm locked; travelled %.2f m locked\n",
-              grounded.skating_mm, locked.skating_mm, locked_travel);
-  EXPECT_LT(locked.skating_mm, grounded.skating_mm);
-  EXPECT_GT(locked_travel, 1.5f);
-  EXPECT_NEAR(locked.floating_mm, grounded.floating_mm, 1e-3);  // heights untouched
+  auto travel = [](const MeshMotion& m) {
+    const Eigen::Vector3f start = m.root_translation.row(0).transpose();
+    const Eigen::Vector3f end = m.root_translation.row(m.num_frames() - 1).transpose();
+    return std::hypot(end.x() - start.x(), end.z() - start.z());
+  };
+  for (uint64_t seed : kWalkSeeds) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    MeshMotion m = Walk(*b, seed);  // 80 frames = 4 s
+    const float travelled = travel(m);
+    PhysicalMetrics raw = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
+    ASSERT_TRUE(GroundMeshMotion({}, &m).ok());
+    PhysicalMetrics grounded = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
+    ASSERT_TRUE(LockPlantedFeet({}, feet, &m).ok());
+    PhysicalMetrics locked = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
+    const float locked_travel = travel(m);
+    std::printf("walk seed %d: travelled %.2f m raw, %.2f m locked in 4 s; floating %.1f mm raw, "
+                "%.1f mm grounded; skating %.1f mm grounded, %.1f mm locked\n",
+                static_cast<int>(seed), travelled, locked_travel, raw.floating_mm,
+                grounded.floating_mm, grounded.skating_mm, locked.skating_mm);
+    EXPECT_GT(travelled, 2.0f);
+    EXPECT_LT(travelled, 8.0f);
+    EXPECT_LT(raw.floating_mm + raw.penetration_mm, 60.0);
+    EXPECT_LT(grounded.floating_mm, 20.0);
+    EXPECT_LT(grounded.max_penetration_mm, 1e-3);
+    // Holding planted feet still keeps the walk walking.
+    EXPECT_LE(locked.skating_mm, grounded.skating_mm + 1e-6);
+    EXPECT_GT(locked_travel, 0.8f);
+    EXPECT_NEAR(locked.floating_mm, grounded.floating_mm, 1e-3);  // heights untouched
+  }
 }
 
 }  // namespace

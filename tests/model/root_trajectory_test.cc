@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "core/body/body_forward.h"
+
 namespace smd {
 namespace {
 
@@ -65,6 +67,30 @@ TEST(RootTrajectory, HeadingOfAPureYaw) {
   torch::Tensor h = HeadingAngle(yaw);
   EXPECT_NEAR(h[0].item<float>(), 0.3f, 1e-5f);
   EXPECT_NEAR(h[1].item<float>(), -2.0f, 1e-5f);
+}
+
+// Turned to face +Z at its start, a walk keeps its mesh, its velocity form, its turns and
+// its tilt; only where it goes in the world changes.
+TEST(RootTrajectory, FaceForwardTurnsTheStartToPlusZAndKeepsTheVelocityForm) {
+  torch::manual_seed(6);
+  torch::Tensor rows = Walk(25, 2.5f, 0.07f, 0.02f);
+  rows.select(1, kK).select(1, 0).add_(0.15f);  // a forward lean on top of the yaw
+  torch::Tensor turned = FaceForward(rows);
+  EXPECT_NEAR(HeadingAngle(turned[0][kK]).item<float>(), 0.0f, 1e-5f);
+  // Later frames keep their heading relative to the first (the walk's turn).
+  torch::Tensor before = HeadingAngle(rows.select(1, kK)), after = HeadingAngle(turned.select(1, kK));
+  EXPECT_NEAR((after[20] - after[0]).item<float>(), (before[20] - before[0]).item<float>(), 1e-4f);
+  EXPECT_TRUE(torch::equal(turned.slice(1, 0, kK), rows.slice(1, 0, kK)));
+  EXPECT_LT((ToRootVelocity(turned) - ToRootVelocity(rows)).select(1, kK + 1).abs().max().item<float>(), 1e-5f);
+  // The lean survives: the angle between the body's up axis and +Y is unchanged.
+  auto tilt = [](const torch::Tensor& aa) {
+    return AxisAngleToMatrix(aa)->select(-1, 1).select(-1, 1).acos();  // R e_y . e_y
+  };
+  EXPECT_LT((tilt(turned.select(1, kK)) - tilt(rows.select(1, kK))).abs().max().item<float>(), 1e-4f);
+  // It now walks off along +Z (it started facing 2.5 rad away), the height untouched.
+  EXPECT_GT(turned[3][kK + 1][2].item<float>(), 0.15f);
+  EXPECT_NEAR(turned[3][kK + 1][0].item<float>(), 0.0f, 0.02f);
+  EXPECT_TRUE(torch::equal(turned.select(1, kK + 1).select(1, 1), rows.select(1, kK + 1).select(1, 1)));
 }
 
 }  // namespace

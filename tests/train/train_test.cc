@@ -11,8 +11,10 @@
 #include "core/data/motion_source.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
+#include "core/model/root_trajectory.h"
 #include "core/spectral/tensor_transform.h"
 #include "core/train/losses.h"
+#include "core/train/motion_training_set.h"
 #include "core/train/shape_trainer.h"
 #include "core/train/train_config.h"
 #include "core/train/trainer.h"
@@ -193,6 +195,25 @@ TEST(Losses, FootLossSeesSlidingSolesNotAConstantOffset) {
   EXPECT_EQ(s.position.item<float>(), 0);
   EXPECT_EQ(s.residual.item<float>(), 0);
   EXPECT_NEAR(s.foot.item<float>(), 0.05f * 0.05f / 2, 1e-6);  // one of two soles, each axis
+}
+
+// Training crops start facing +Z whatever way their clip faced there (the sine clips turn
+// as they go, and half are mirrored), with the root re-centred.
+TEST(MotionTrainingSet, BatchesStartAtTheOriginFacingPlusZ) {
+  const Fixture& fx = Shared();
+  Dataset dataset = *OpenDataset(fx.dataset);
+  MotionTrainingSet train = *MotionTrainingSet::Load(dataset, "train", kK);
+  float raw_heading = 0;
+  for (const TrainingSample& s : train.samples()) {
+    raw_heading = std::max(raw_heading, HeadingAngle(s.rows.select(1, kK)).abs().max().item<float>());
+  }
+  ASSERT_GT(raw_heading, 0.5f) << "the clips must turn for this test to mean anything";
+  std::mt19937_64 rng(3);
+  MotionBatch batch = train.SampleBatch(rng, 16, 5, 20);
+  torch::Tensor start = batch.x0.select(1, 0);  // [B, k + 2, 3]
+  EXPECT_LT(HeadingAngle(start.select(1, kK)).abs().max().item<float>(), 1e-4f);
+  EXPECT_LT(start.select(1, kK + 1).select(1, 0).abs().max().item<float>(), 1e-6f);
+  EXPECT_LT(start.select(1, kK + 1).select(1, 2).abs().max().item<float>(), 1e-6f);
 }
 
 TEST(TrainConfig, PresetsAndStrictParsing) {
