@@ -2,8 +2,8 @@
 # Reproduces the bundled default model, models/smd-default.smdmodel, from nothing but this
 # repository: smd's procedural bodies and motions (no downloads), the `cpu` presets, fixed
 # seeds. About 12 min for the dataset, 11 for the shape encoder and 55 of training on 2 CPU
-# cores (15 Dec 2026); every stage
-# shows progress, and the training stage resumes from its checkpoint if interrupted.
+# cores (15 Dec 2026); every stage shows progress, and the training stage resumes from its
+# checkpoint if interrupted.
 #
 #   scripts/train-default-model.sh            (work in out/default-model)
 set -euo pipefail
