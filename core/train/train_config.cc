@@ -69,8 +69,9 @@ absl::StatusOr<TrainConfig> TrainPreset(absl::string_view name) {
     c.weights.mesh = 100;
     // The two root rows count as 32 of the 258 rows of L_diff (see LossWeights).
     c.weights.root_rows = 16;
-    // L_foot (not in the paper) stays off: at 100 (L_res's weight, whose scale it shares)
-    // it cut the skating a lot but the walks stopped travelling (docs/MODEL.md).
+    // L_foot (not in the paper) stays off in the preset; the default model's config
+    // (models/smd-default.train.json) sets 100, L_res's weight, whose scale it shares.
+    // 500 was worse on every measure (docs/MODEL.md).
     return c;
   }
   if (name == "paper") {
