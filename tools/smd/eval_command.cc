@@ -26,7 +26,6 @@
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "core/body/body_forward.h"
 #include "core/body/poses.h"
 #include "core/body/procedural_body.h"
@@ -102,10 +101,8 @@ absl::Status RunEval(const EvalArgs& args) {
   SMD_RETURN_IF_ERROR(CheckBundleTopology(bundle, body.TemplateMesh()));
   const std::vector<std::string> actions = args.actions.empty() ? bundle.action_names : args.actions;
   for (const std::string& a : actions) {
-    if (std::find(bundle.action_names.begin(), bundle.action_names.end(), a) == bundle.action_names.end()) {
-      return absl::InvalidArgumentError(absl::StrCat("--actions: \"", a, "\" is not one of the model's actions (",
-                                                     absl::StrJoin(bundle.action_names, ", "), ")"));
-    }
+    absl::StatusOr<int> id = FindAction(bundle, a);
+    if (!id.ok()) return absl::InvalidArgumentError(absl::StrCat("--actions: ", id.status().message()));
   }
   SMD_ASSIGN_OR_RETURN(BodyModelTensors tensors, BodyModelTensors::Create(body, c10::Device(c10::kCPU)));
 
