@@ -122,23 +122,22 @@ void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const Generat
   torch::NoGradGuard no_grad;
   const int k = bundle.config.k;
   const int F = static_cast<int>(x0_cpu.size(0));
-  // The finished motion, as smd generate writes it: feet grounded and held still, which
-  // moves the root translation along with the vertices (coefficients are root-relative and
-  // unchanged). Decoded at full k so the correction does not depend on the k' asked for.
+  // The finished motion, as smd generate writes it: feet grounded and held still by
+  // bending the legs. Decoded at full k so the correction does not depend on the k' asked
+  // for; its rows (coefficients of the finished meshes, root) are what is streamed, so
+  // that clients decoding coefficients get the same meshes.
   absl::StatusOr<MeshMotion> finished = FinishedMeshMotion(bundle, x0_cpu.to(bundle.basis.device()));
   if (!finished.ok()) {
     writer->Close(ToGrpc(finished.status()));
     return;
   }
-  torch::Tensor root_translation =
-      torch::from_blob(finished->root_translation.data(), {F, 3}, torch::kFloat32).clone();
+  const torch::Tensor finished_rows = MotionRows(bundle, *finished).to(torch::kCPU);
   torch::Tensor vertices, joints;
   if (spec.want_vertices) {
     if (spec.coefficient_count < k) {
-      // Level of detail: the truncated decode, moved by the same correction.
-      torch::Tensor x0 = x0_cpu.clone();
-      x0.select(1, k + 1).copy_(root_translation);
-      vertices = WorldVertices(bundle, x0.to(bundle.basis.device()), spec.coefficient_count).to(torch::kCPU);
+      // Level of detail: the truncated decode of the finished motion.
+      vertices = WorldVertices(bundle, finished_rows.to(bundle.basis.device()), spec.coefficient_count)
+                     .to(torch::kCPU);
     } else {
       vertices = torch::from_blob(finished->vertices.data(), {F, finished->num_vertices(), 3}, torch::kFloat32);
     }
@@ -149,13 +148,13 @@ void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const Generat
   }
   for (int first = 0; first < F; first += spec.frames_per_chunk) {
     const int count = std::min(spec.frames_per_chunk, F - first);
-    torch::Tensor rows = x0_cpu.slice(0, first, first + count);
+    torch::Tensor rows = finished_rows.slice(0, first, first + count);
     v1::GenerateMotionResponse response;
     v1::MotionChunk* chunk = response.mutable_chunk();
     chunk->set_first_frame(first);
     chunk->set_frame_count(count);
     chunk->set_root_rotation(TensorBytes(rows.select(1, k)));
-    chunk->set_root_translation(TensorBytes(root_translation.slice(0, first, first + count)));
+    chunk->set_root_translation(TensorBytes(rows.select(1, k + 1)));
     if (spec.want_coefficients) {
       chunk->set_coefficient_count(spec.coefficient_count);
       chunk->set_coefficients(TensorBytes(rows.slice(1, 0, spec.coefficient_count)));

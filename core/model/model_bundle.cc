@@ -62,6 +62,11 @@ BundleBody BundleBody::FromBodyModel(const BodyModel& body) {
   b.joint_regressor = torch::from_blob(dense.data(), {dense.cols(), dense.rows()}, torch::kFloat32)
                           .t()
                           .contiguous();
+  // weights is column-major [N, J]: read as [J, N] and transpose.
+  b.skinning_weights = torch::from_blob(const_cast<float*>(body.weights.data()),
+                                        {body.weights.cols(), body.weights.rows()}, torch::kFloat32)
+                           .t()
+                           .contiguous();
   b.parents = body.parents;
   b.joint_names = body.joint_names;
   const FootVertexSets feet = FootVertices(body);
@@ -74,6 +79,19 @@ BundleBody BundleBody::FromBodyModel(const BodyModel& body) {
                            .clone();
   b.shape_components = body.shape_components;
   return b;
+}
+
+absl::StatusOr<LegRig> BundleBody::Legs() const {
+  if (!skinning_weights.defined()) {
+    return absl::FailedPreconditionError(
+        "the model bundle has no skinning weights (it was written before smd stored them); "
+        "rerun its smd train command, which resumes at the end and writes the bundle again");
+  }
+  const torch::Tensor w = skinning_weights.to(torch::kCPU).to(torch::kFloat32).contiguous();
+  // Row-major [N, J] into Eigen's column-major matrix.
+  Eigen::MatrixXf weights = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      w.data_ptr<float>(), w.size(0), w.size(1));
+  return MakeLegRig(parents, joint_names, std::move(weights), {left_foot, right_foot});
 }
 
 absl::StatusOr<Vertices> BundleBody::ShapedVertices(const std::vector<float>& parameters,
@@ -192,6 +210,9 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   archive.write("template_vertices", b.body.template_vertices.to(torch::kCPU));
   archive.write("faces", b.body.faces.to(torch::kCPU));
   archive.write("joint_regressor", b.body.joint_regressor.to(torch::kCPU));
+  if (b.body.skinning_weights.defined()) {
+    archive.write("skinning_weights", b.body.skinning_weights.to(torch::kCPU));
+  }
   if (b.body.shape_directions.defined()) {
     archive.write("shape_directions", b.body.shape_directions.to(torch::kCPU));
   }
@@ -261,6 +282,18 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                                  b.body.joint_regressor.size(0) ==
                                      static_cast<int64_t>(b.body.parents.size()),
                              path, "the joint regressor does not match the skeleton and mesh"));
+  torch::Tensor weights;
+  if (archive.try_read("skinning_weights", weights)) {
+    const int64_t J = static_cast<int64_t>(b.body.parents.size());
+    SMD_RETURN_IF_ERROR(Expect(N > 0 && weights.dim() == 2 && weights.size(0) == N && weights.size(1) == J,
+                               path, absl::StrCat("the skinning weights are not [", N, ", ", J, "]")));
+    weights = weights.to(torch::kCPU).to(torch::kFloat32);
+    const bool normalised = (weights.min().item<float>() >= 0) &&
+                            (weights.sum(1) - 1).abs().max().item<float>() < 1e-3f;
+    SMD_RETURN_IF_ERROR(Expect(normalised, path,
+                               "the skinning weights are negative or do not sum to 1 per vertex"));
+    b.body.skinning_weights = weights;
+  }
   if (!b.body.shape_components.empty()) {
     torch::Tensor directions;
     SMD_RETURN_IF_ERROR(Expect(archive.try_read("shape_directions", directions), path,

@@ -36,6 +36,7 @@
 #include "core/model/torchscript_text_encoder.h"
 #include "core/spectral/spectral_basis.h"
 #include "core/model/normalizer.h"
+#include "core/motion/foot_locking.h"
 
 namespace smd {
 
@@ -53,6 +54,9 @@ struct BundleBody {
   torch::Tensor template_vertices;  // [N, 3] float32, T-pose at zero shape
   torch::Tensor faces;              // [M, 3] int64
   torch::Tensor joint_regressor;    // [J, N] float32 (dense)
+  // [N, J] float32 linear-blend skinning weights, for bending the legs of generated
+  // motions (foot locking). Undefined in bundles written before they were stored.
+  torch::Tensor skinning_weights;
   std::vector<int> parents;         // [J]
   std::vector<std::string> joint_names;
   std::vector<int> left_foot, right_foot;  // sole vertices (core/motion/foot_contact.h)
@@ -72,6 +76,10 @@ struct BundleBody {
   // space.
   absl::StatusOr<Vertices> ShapedVertices(const std::vector<float>& parameters,
                                           const std::string& field) const;
+  // The legs that foot locking bends (core/motion/foot_locking.h). FAILED_PRECONDITION
+  // when the bundle has no skinning weights, INVALID_ARGUMENT when the skeleton has no
+  // legs MakeLegRig can find.
+  absl::StatusOr<LegRig> Legs() const;
 };
 
 struct ShapeModel {

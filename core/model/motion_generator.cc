@@ -1,6 +1,9 @@
 #include "core/model/motion_generator.h"
 
+#include <mutex>
+
 #include <ATen/CPUGeneratorImpl.h>
+#include <spdlog/spdlog.h>
 
 #include "absl/strings/str_cat.h"
 #include "core/body/body_forward.h"
@@ -159,6 +162,34 @@ torch::Tensor RestJoints(const ModelBundle& bundle) {
   return RegressJoints(bundle, bundle.body.template_vertices);
 }
 
+torch::Tensor MotionRows(const ModelBundle& bundle, const MeshMotion& motion) {
+  torch::NoGradGuard no_grad;
+  const int64_t F = motion.num_frames(), N = motion.num_vertices();
+  const torch::Device device = bundle.basis.device();
+  auto tensor = [&](const MeshMotion::Rows& rows, std::vector<int64_t> shape) {
+    return torch::from_blob(const_cast<float*>(rows.data()), shape, torch::kFloat32).to(device, /*non_blocking=*/false, /*copy=*/true);
+  };
+  torch::Tensor v = tensor(motion.vertices, {F, N, 3});
+  torch::Tensor rotation = tensor(motion.root_rotation, {F, 3});
+  torch::Tensor p = tensor(motion.root_translation, {F, 3});
+  torch::Tensor R = *AxisAngleToMatrix(rotation);              // [F, 3, 3]
+  torch::Tensor canonical = (v - p.unsqueeze(1)).matmul(R);  // undoes V = (U C) R^T + p
+  torch::Tensor coefficients = bundle.basis.t().matmul(canonical);  // [F, k, 3]
+  return torch::cat({coefficients, rotation.unsqueeze(1), p.unsqueeze(1)}, 1);
+}
+
+void ProjectOntoBasis(const ModelBundle& bundle, MeshMotion* motion) {
+  torch::NoGradGuard no_grad;
+  torch::Tensor vertices = WorldVertices(bundle, MotionRows(bundle, *motion));
+  torch::Tensor joints = RegressJoints(bundle, vertices);
+  auto copy = [](const torch::Tensor& t, MeshMotion::Rows* rows) {
+    torch::Tensor c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();
+    *rows = Eigen::Map<const MeshMotion::Rows>(c.data_ptr<float>(), rows->rows(), rows->cols());
+  };
+  copy(vertices, &motion->vertices);
+  copy(joints, &motion->joints);
+}
+
 MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {
   torch::NoGradGuard no_grad;
   const int k = bundle.config.k;
@@ -190,7 +221,15 @@ absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const t
                                               int k_prime) {
   MeshMotion motion = ToMeshMotion(bundle, x0, k_prime);
   SMD_RETURN_IF_ERROR(GroundMeshMotion({}, &motion).status());
-  SMD_RETURN_IF_ERROR(LockPlantedFeet({}, {bundle.body.left_foot, bundle.body.right_foot}, &motion).status());
+  absl::StatusOr<LegRig> legs = bundle.body.Legs();
+  if (!legs.ok()) {
+    // A bundle without skinning weights or legs still generates: grounded, feet not held.
+    static std::once_flag warned;
+    std::call_once(warned, [&] { spdlog::warn("feet are not locked: {}", std::string(legs.status().message())); });
+    return motion;
+  }
+  SMD_RETURN_IF_ERROR(LockPlantedFeet({}, *legs, &motion).status());
+  ProjectOntoBasis(bundle, &motion);
   return motion;
 }
 

@@ -99,9 +99,19 @@ torch::Tensor RestJoints(const ModelBundle& bundle);
 // The world-space meshes, joints and root trajectory of x0, on the CPU, for export.
 MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime = 0);
 
+// The rows [F, k + 2, 3] of a world-space motion of the bundle's body: the root-relative
+// coefficients of its vertices (through the orthonormal basis, the least-squares fit),
+// its root rotation and its root translation. Of ToMeshMotion(x0), x0 again up to float
+// error. On the basis's device.
+torch::Tensor MotionRows(const ModelBundle& bundle, const MeshMotion& motion);
+// Replaces the motion's vertices by their projection onto the basis (the decode of
+// MotionRows) and its joints by those regressed from them: after foot locking has bent
+// the legs, so that the coefficients a client decodes give the same meshes.
+void ProjectOntoBasis(const ModelBundle& bundle, MeshMotion* motion);
+
 // The motion smd hands to users: ToMeshMotion, then planted feet put on the ground
-// (GroundMeshMotion) and held still (LockPlantedFeet), with the root translation
-// corrected along with the vertices and joints. smd generate, smd eval and smd-server all
+// (GroundMeshMotion) and held still by bending the legs (LockPlantedFeet; skipped, with a
+// warning, for a bundle without skinning weights), then ProjectOntoBasis. smd generate, smd eval and smd-server all
 // use it, so they return the same motion for the same x0.
 absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0,
                                               int k_prime = 0);

@@ -5,11 +5,12 @@
 namespace smd {
 namespace {
 
-int FindJoint(const BodyModel& body, const std::string& name, int fallback) {
-  for (int j = 0; j < body.num_joints(); ++j) {
-    if (j < static_cast<int>(body.joint_names.size()) && body.joint_names[j] == name) return j;
+int FindJoint(const std::vector<std::string>& names, int num_joints, const std::string& name,
+              int fallback) {
+  for (int j = 0; j < num_joints; ++j) {
+    if (j < static_cast<int>(names.size()) && names[j] == name) return j;
   }
-  return fallback < body.num_joints() ? fallback : -1;
+  return fallback < num_joints ? fallback : -1;
 }
 
 std::vector<int> OneFoot(const BodyModel& body, int ankle, int foot) {
@@ -28,11 +29,20 @@ std::vector<int> OneFoot(const BodyModel& body, int ankle, int foot) {
 
 }  // namespace
 
+BothFootJoints FindFootJoints(const std::vector<std::string>& joint_names, int num_joints) {
+  BothFootJoints j;
+  j.left = {FindJoint(joint_names, num_joints, "left_ankle", 7),
+            FindJoint(joint_names, num_joints, "left_foot", 10)};
+  j.right = {FindJoint(joint_names, num_joints, "right_ankle", 8),
+             FindJoint(joint_names, num_joints, "right_foot", 11)};
+  return j;
+}
+
 FootVertexSets FootVertices(const BodyModel& body) {
+  const BothFootJoints joints = FindFootJoints(body.joint_names, body.num_joints());
   FootVertexSets sets;
-  sets.left = OneFoot(body, FindJoint(body, "left_ankle", 7), FindJoint(body, "left_foot", 10));
-  sets.right =
-      OneFoot(body, FindJoint(body, "right_ankle", 8), FindJoint(body, "right_foot", 11));
+  sets.left = OneFoot(body, joints.left.ankle, joints.left.toes);
+  sets.right = OneFoot(body, joints.right.ankle, joints.right.toes);
   return sets;
 }
 

@@ -149,9 +149,9 @@ TEST(BundledModel, WalkPromptKeepsTheBodyUprightAndAboveGround) {
 // "a person walks forward" travels at walking pace (the data's walks: 1-1.5 m/s; at
 // least 0.5 m/s here) with the feet on the ground, on every seed. Measured on the model's
 // own output, after the contact grounding smd generate adds, and with planted feet held
-// still as smd generate finally writes it: a walk whose stance feet slide with the root
-// stops travelling then. The model of 13 Dec 2026 did on seed 2 (0.03 m); the current one
-// keeps 1.0-1.9 m of its 3.1-4.5 m (docs/MODEL.md, defect 1), so at least 0.8 m here.
+// still as smd generate finally writes it. The model of 13 Dec 2026 travelled 0.03 m on
+// seed 2. Root-only foot locking (until 15 Dec 2026) took half the travel away; bending
+// the legs keeps the root's travel, and the feet must then travel with it.
 TEST(BundledModel, WalkPromptTravelsWithFeetOnTheGround) {
   Bundled* b = Shared();
   ASSERT_NE(b, nullptr);
@@ -168,12 +168,25 @@ TEST(BundledModel, WalkPromptTravelsWithFeetOnTheGround) {
     PhysicalMetrics raw = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
     ASSERT_TRUE(GroundMeshMotion({}, &m).ok());
     PhysicalMetrics grounded = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
-    ASSERT_TRUE(LockPlantedFeet({}, feet, &m).ok());
+    absl::StatusOr<LegRig> legs = b->bundle.body.Legs();
+    ASSERT_TRUE(legs.ok()) << legs.status();
+    ASSERT_TRUE(LockPlantedFeet({}, *legs, &m).ok());
+    ProjectOntoBasis(b->bundle, &m);  // as FinishedMeshMotion does
     PhysicalMetrics locked = *ComputePhysicalMetrics(m.vertices, m.num_vertices(), feet);
-    const float locked_travel = travel(m);
-    std::printf("walk seed %d: travelled %.2f m raw, %.2f m locked in 4 s; floating %.1f mm raw, "
+    // Each foot's sole centre, first frame to last: a walk that only slides its feet
+    // along with the root has them held back now.
+    float feet_travel = 1e9f;
+    for (const std::vector<int>& foot : feet) {
+      Eigen::Vector2f first = Eigen::Vector2f::Zero(), last = Eigen::Vector2f::Zero();
+      for (int v : foot) {
+        first += Eigen::Vector2f(m.vertices(0, 3 * v), m.vertices(0, 3 * v + 2));
+        last += Eigen::Vector2f(m.vertices(m.num_frames() - 1, 3 * v), m.vertices(m.num_frames() - 1, 3 * v + 2));
+      }
+      feet_travel = std::min(feet_travel, (last - first).norm() / foot.size());
+    }
+    std::printf("walk seed %d: travelled %.2f m, the feet %.2f m in 4 s; floating %.1f mm raw, "
                 "%.1f mm grounded; skating %.1f mm grounded, %.1f mm locked\n",
-                static_cast<int>(seed), travelled, locked_travel, raw.floating_mm,
+                static_cast<int>(seed), travelled, feet_travel, raw.floating_mm,
                 grounded.floating_mm, grounded.skating_mm, locked.skating_mm);
     EXPECT_GT(travelled, 2.0f);
     EXPECT_LT(travelled, 8.0f);
@@ -181,9 +194,10 @@ TEST(BundledModel, WalkPromptTravelsWithFeetOnTheGround) {
     EXPECT_LT(grounded.floating_mm, 20.0);
     EXPECT_LT(grounded.max_penetration_mm, 1e-3);
     // Holding planted feet still keeps the walk walking.
-    EXPECT_LE(locked.skating_mm, grounded.skating_mm + 1e-6);
-    EXPECT_GT(locked_travel, 0.8f);
-    EXPECT_NEAR(locked.floating_mm, grounded.floating_mm, 1e-3);  // heights untouched
+    EXPECT_LE(locked.skating_mm, 0.5 * grounded.skating_mm);
+    EXPECT_GT(feet_travel, 0.6f * travelled);  // measured 0.75-0.92: the ends fall mid-stride
+    EXPECT_EQ(travel(m), travelled);  // the root is left alone
+    EXPECT_NEAR(locked.floating_mm, grounded.floating_mm, 0.5);  // feet moved along the floor
   }
 }
 

@@ -260,6 +260,28 @@ TEST(WorldVertices, AppliesRootRotationAndTranslation) {
   EXPECT_TRUE(torch::allclose(moved, expected, 1e-4, 1e-5));
 }
 
+TEST(MotionRows, InvertsToMeshMotionAndProjectionKeepsMeshesInTheBasis) {
+  torch::manual_seed(9);
+  ModelBundle bundle = TinyBundle();
+  const int k = bundle.config.k;
+  torch::Tensor x0 = 0.1 * torch::randn({4, k + 2, 3});
+  x0.select(1, k + 1) += torch::tensor({0.5f, 0.9f, -1.0f});
+  MeshMotion m = ToMeshMotion(bundle, x0);
+  EXPECT_LT((MotionRows(bundle, m) - x0).abs().max().item<float>(), 1e-4f);
+
+  // A mesh off the basis (one vertex pulled away) comes back to it: projecting again
+  // changes nothing, and the joints are regressed from the projected mesh.
+  m.vertices(2, 3 * 5 + 1) += 0.2f;
+  ProjectOntoBasis(bundle, &m);
+  const MeshMotion once = m;
+  ProjectOntoBasis(bundle, &m);
+  EXPECT_LT((m.vertices - once.vertices).cwiseAbs().maxCoeff(), 1e-4f);
+  EXPECT_GT(std::abs(once.vertices(2, 3 * 5 + 1) - ToMeshMotion(bundle, x0).vertices(2, 3 * 5 + 1)), 1e-4f);
+  torch::Tensor v = torch::from_blob(m.vertices.data(), {4, m.num_vertices(), 3}).clone();
+  torch::Tensor j = torch::from_blob(m.joints.data(), {4, m.num_joints(), 3}).clone();
+  EXPECT_LT((RegressJoints(bundle, v) - j).abs().max().item<float>(), 1e-5f);
+}
+
 std::string TempPath(const std::string& name) {
   return (std::filesystem::path(::testing::TempDir()) / name).string();
 }
@@ -318,6 +340,41 @@ TEST(ModelBundle, CarriesTheShapeSpaceOfItsBodyModel) {
             std::string::npos)
       << far;
   EXPECT_FALSE(loaded->body.ShapedVertices({std::nanf("")}, "v").ok());
+}
+
+TEST(ModelBundle, CarriesTheSkinningWeightsThatFootLockingBends) {
+  const BodyModel& body = testing::SharedProceduralBody(2000);
+  ModelBundle bundle = TinyBundle();
+  const std::string path = TempPath("skinned.smdmodel");
+  ASSERT_TRUE(SaveModelBundle(bundle, path).ok());
+  absl::StatusOr<ModelBundle> loaded = LoadModelBundle(path, torch::kCPU);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  absl::StatusOr<LegRig> legs = loaded->body.Legs();
+  ASSERT_TRUE(legs.ok()) << legs.status();
+  EXPECT_TRUE(legs->weights.isApprox(body.weights));
+  ASSERT_EQ(legs->legs.size(), 2u);
+  EXPECT_EQ(body.joint_names[legs->legs[0].knee], "left_knee");
+  EXPECT_EQ(body.joint_names[legs->legs[1].hip], "right_hip");
+  EXPECT_EQ(legs->legs[0].sole, loaded->body.left_foot);
+
+  // Weights for another mesh, or not summing to 1, are refused at load.
+  ModelBundle short_weights = TinyBundle();
+  short_weights.body.skinning_weights = short_weights.body.skinning_weights.slice(0, 1);
+  ASSERT_TRUE(SaveModelBundle(short_weights, path).ok());
+  absl::Status s = LoadModelBundle(path, torch::kCPU).status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss);
+  EXPECT_NE(s.message().find("skinning weights are not"), std::string::npos) << s;
+  ModelBundle doubled = TinyBundle();
+  doubled.body.skinning_weights = 2 * doubled.body.skinning_weights;
+  ASSERT_TRUE(SaveModelBundle(doubled, path).ok());
+  EXPECT_EQ(LoadModelBundle(path, torch::kCPU).status().code(), absl::StatusCode::kDataLoss);
+  // A bundle from before the weights were stored loads, but has no legs to bend.
+  ModelBundle old = TinyBundle();
+  old.body.skinning_weights = torch::Tensor();
+  ASSERT_TRUE(SaveModelBundle(old, path).ok());
+  loaded = LoadModelBundle(path, torch::kCPU);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_EQ(loaded->body.Legs().status().code(), absl::StatusCode::kFailedPrecondition);
 }
 
 TEST(ModelBundle, DetectsCorruptionAndRejectsAnotherTopology) {

@@ -147,11 +147,12 @@ TEST(Server, SameSeedSameMotionAloneAmongOthersAndOffline) {
   o.seed = 42;
   o.sampler = {SamplerKind::kDdim, 10};
   torch::Tensor x0 = *gen.Generate(*gen.TextEmbedding("a person walks forward"), *gen.ShapeEmbedding(v), o);
+  // As smd generate finishes it (feet grounded and held still): the served coefficients
+  // are those of the finished meshes, and the root trajectory is the same.
   const int k = s->bundle.config.k;
-  torch::Tensor served = torch::from_blob(alone.coefficients.data(), {24, k, 3});
-  EXPECT_LT((x0.slice(1, 0, k) - served).abs().max().item<float>(), 1e-4f);
-  // Its root trajectory as smd generate finishes it (feet grounded and held still).
   MeshMotion finished = *FinishedMeshMotion(s->bundle, x0);
+  torch::Tensor served = torch::from_blob(alone.coefficients.data(), {24, k, 3});
+  EXPECT_LT((MotionRows(s->bundle, finished).slice(1, 0, k) - served).abs().max().item<float>(), 1e-4f);
   std::vector<float> offline(finished.root_translation.data(), finished.root_translation.data() + 24 * 3);
   EXPECT_LT(MaxDifference(alone.root_translation, offline), 1e-3f);
 }

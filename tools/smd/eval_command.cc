@@ -12,9 +12,9 @@
 // Shape consistency is also measured on real motion: for each generated sequence, the
 // procedural motion library's own clip of that action on that body, through the same
 // shape autoencoder (core/eval/reference_motion.h): what a perfect generator would score.
-// That clip's ground speed is reported next to the generated motion's, before and after
-// foot locking (core/eval/ground_speed.h): a walk that travels only by sliding its stance
-// feet loses its speed once they are held still.
+// That clip's ground speed is reported next to the generated motion's
+// (core/eval/ground_speed.h; foot locking bends the legs and leaves the root, so it does
+// not change the speed), with how far foot locking had to move the feet.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -78,14 +78,32 @@ struct PhysicalSums {
   }
 };
 
-// Ground speeds (m/s) of one action's sequences: the model's output, the same with its
-// feet locked, and the real clips of that action on the same bodies.
+// Ground speeds (m/s) of one action's sequences: the model's output (foot locking
+// bends the legs and keeps the root), and the real clips of that action on the same bodies.
 struct SpeedSums {
-  double raw = 0, locked = 0, real = 0;
+  double raw = 0, real = 0;
   int count = 0;
   double Mean(double sum) const { return sum / std::max(1, count); }
+  nlohmann::json Json() const { return {{"generated", Mean(raw)}, {"real", Mean(real)}}; }
+};
+
+// How far foot locking moved the feet, over all sequences.
+struct LockSums {
+  double correction = 0;  // sum of the sequences' mean corrections, metres
+  float max_correction = 0;
+  int unreached = 0, foot_frames = 0, count = 0;
+  void Add(const FootLockReport& r, int frames, int feet) {
+    correction += r.mean_correction;
+    max_correction = std::max(max_correction, r.max_correction);
+    unreached += r.unreached_frames;
+    foot_frames += frames * feet;
+    ++count;
+  }
+  double MeanMm() const { return 1000 * correction / std::max(1, count); }
+  double UnreachedPercent() const { return 100.0 * unreached / std::max(1, foot_frames); }
   nlohmann::json Json() const {
-    return {{"generated", Mean(raw)}, {"generated_locked", Mean(locked)}, {"real", Mean(real)}};
+    return {{"mean_correction_mm", MeanMm()}, {"max_correction_mm", 1000 * max_correction},
+            {"unreached_percent", UnreachedPercent()}};
   }
 };
 
@@ -115,6 +133,8 @@ absl::Status RunEval(const EvalArgs& args) {
   ShapeConsistencyMeter meter(&bundle.shape, bundle.basis);
   ShapeConsistencyMeter real_meter(&bundle.shape, bundle.basis);  // real motion, same bodies
   PhysicalSums all, grounded, locked;  // the model's own output, grounded, and feet locked too
+  LockSums lock;
+  SMD_ASSIGN_OR_RETURN(const LegRig legs, bundle.body.Legs());
   std::map<std::string, PhysicalSums> per_action;
   std::map<std::string, SpeedSums> speeds;
   const int k = bundle.config.k;
@@ -147,13 +167,13 @@ absl::Status RunEval(const EvalArgs& args) {
                                                 {bundle.body.left_foot, bundle.body.right_foot}));
     grounded.Add(g);
     // ... and with planted feet held still: exactly what `smd generate` writes.
-    SMD_RETURN_IF_ERROR(
-        LockPlantedFeet({}, {bundle.body.left_foot, bundle.body.right_foot}, &motion).status());
+    SMD_ASSIGN_OR_RETURN(FootLockReport lock_report, LockPlantedFeet({}, legs, &motion));
+    lock.Add(lock_report, motion.num_frames(), static_cast<int>(legs.legs.size()));
+    ProjectOntoBasis(bundle, &motion);
     SMD_ASSIGN_OR_RETURN(PhysicalMetrics l,
                          ComputePhysicalMetrics(motion.vertices, motion.num_vertices(),
                                                 {bundle.body.left_foot, bundle.body.right_foot}));
     locked.Add(l);
-    speed.locked += GroundSpeed(motion.root_translation, motion.fps);
     torch::Tensor v = torch::from_blob(target.data(), {target.rows(), 3}, torch::kFloat32).clone();
     torch::Tensor pelvis = bundle.body.joint_regressor[0].to(torch::kCPU).matmul(v);
     meter.Add(x0.slice(1, 0, k), v - pelvis);
@@ -194,10 +214,13 @@ absl::Status RunEval(const EvalArgs& args) {
   row("all", all);
   row("all, grounded", grounded);          // after GroundMeshMotion
   row("all, grounded + locked", locked);   // and LockPlantedFeet: what smd generate writes
+  std::printf("  foot locking moved the feet %.1f mm on average, %.1f mm at most; out of the "
+              "leg's reach in %.1f %% of foot frames\n",
+              lock.MeanMm(), 1000 * lock.max_correction, lock.UnreachedPercent());
   std::printf("\nground speed (m/s, mean over sequences; root path sampled every 0.5 s):\n");
-  std::printf("  %-20s %9s %9s %9s\n", "action", "generated", "locked", "real");
+  std::printf("  %-20s %9s %9s\n", "action", "generated", "real");
   for (const auto& [name, v] : speeds) {
-    std::printf("  %-20s %9.2f %9.2f %9.2f\n", name.c_str(), v.Mean(v.raw), v.Mean(v.locked), v.Mean(v.real));
+    std::printf("  %-20s %9.2f %9.2f\n", name.c_str(), v.Mean(v.raw), v.Mean(v.real));
   }
 
   if (!args.json.empty()) {
@@ -217,6 +240,7 @@ absl::Status RunEval(const EvalArgs& args) {
     j["physical_mm"] = all.Json();
     j["physical_mm_grounded"] = grounded.Json();
     j["physical_mm_grounded_locked"] = locked.Json();
+    j["foot_locking"] = lock.Json();
     for (const auto& [name, sums] : per_action) j["physical_mm_per_action"][name] = sums.Json();
     for (const auto& [name, v] : speeds) j["ground_speed_m_per_s"][name] = v.Json();
     SMD_RETURN_IF_ERROR(WriteFileAtomically(args.json, j.dump(2) + "\n"));
