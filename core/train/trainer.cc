@@ -186,7 +186,13 @@ absl::StatusOr<int64_t> LoadCheckpoint(const std::string& path, Networks& nets,
   SMD_ASSIGN_OR_RETURN(auto archive,
                        ReadArchiveFile(path, kCheckpointMagic, kCheckpointVersion, device));
   SMD_ASSIGN_OR_RETURN(std::string stored, ReadString(*archive, "config"));
-  if (stored != config_json) {
+  // Where the run lives is not part of what it computes: a moved run directory resumes.
+  auto without_out = [](const std::string& json) {
+    nlohmann::json j = nlohmann::json::parse(json, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object()) j.erase("out");
+    return j;
+  };
+  if (without_out(stored) != without_out(config_json)) {
     return absl::FailedPreconditionError(absl::StrCat(
         path, ": the checkpoint was made with another config; resume with the same config or "
               "use a new out directory"));
@@ -251,7 +257,6 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
   SMD_ASSIGN_OR_RETURN(TrainConfig c, Resolve(resolved_input, dataset, shape));
   const std::string config_json = TrainConfigToJson(c);
   std::filesystem::create_directories(c.out);
-  SMD_RETURN_IF_ERROR(WriteFileAtomically(c.out + "/config.json", config_json + "\n"));
 
   RunData run;
   run.config = c;
@@ -325,6 +330,8 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
     report.resumed_from = step;
     spdlog::info("resuming {} at step {}", checkpoint, step);
   }
+  // Only now: a refused resume must not overwrite the record of the run it refused.
+  SMD_RETURN_IF_ERROR(WriteFileAtomically(c.out + "/config.json", config_json + "\n"));
   SMD_ASSIGN_OR_RETURN(MetricsLog log, MetricsLog::Open(c.out + "/" + kMetricsFileName, step));
   report.final_loss = log.KeptValue("mean_loss");  // replaced by the steps still to run
   report.validation_loss = log.KeptValue("val_loss");

@@ -318,11 +318,22 @@ TEST(Trainer, ResumeIsExact) {
   EXPECT_DOUBLE_EQ(again->final_loss, second->final_loss);
   EXPECT_DOUBLE_EQ(again->validation_loss, second->validation_loss);
 
+  // A run directory that was moved resumes where it is (its location is not its config).
+  TrainConfig moved = resumed;
+  moved.out = resumed.out + "-moved";
+  std::filesystem::rename(resumed.out, moved.out);
+  absl::StatusOr<TrainReport> there = TrainDenoiser(moved, *fx.body, fx.basis, torch::kCPU, false);
+  ASSERT_TRUE(there.ok()) << there.status();
+  EXPECT_EQ(there->resumed_from, 20);
+  std::filesystem::rename(moved.out, resumed.out);
+
   // Resuming under another config is refused instead of silently mixing runs.
   TrainConfig other = resumed;
   other.lr = 1e-5f;
+  const std::string recorded = *ReadFileToString(resumed.out + "/config.json");
   EXPECT_EQ(TrainDenoiser(other, *fx.body, fx.basis, torch::kCPU, false).status().code(),
             absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(*ReadFileToString(resumed.out + "/config.json"), recorded);  // the run's record is kept
 }
 
 // A model trained with an external TorchScript text encoder carries it in its bundle and
