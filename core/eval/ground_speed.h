@@ -6,9 +6,8 @@
 // sampled span, so a circling walk counts at its walking speed (its start-to-end distance
 // would not), while the pelvis' sway within a step and frame-to-frame jitter, which are
 // not travel, mostly fall between samples. `smd eval shape` reports it for generated
-// motion before and after foot locking and for real motion of the same action: a walk
-// whose stance feet slide with the root travels in the model's output and stops once its
-// feet are held still.
+// motion (foot locking bends the legs and leaves the root, so it does not change it) and
+// for real motion of the same bodies and action.
 #ifndef SMD_CORE_EVAL_GROUND_SPEED_H_
 #define SMD_CORE_EVAL_GROUND_SPEED_H_
 

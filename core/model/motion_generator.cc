@@ -162,6 +162,17 @@ torch::Tensor RestJoints(const ModelBundle& bundle) {
   return RegressJoints(bundle, bundle.body.template_vertices);
 }
 
+namespace {
+
+// [R, ...] -> the [R, numel / R] float32 rows of a MeshMotion field.
+MeshMotion::Rows ToRows(const torch::Tensor& t) {
+  torch::Tensor c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();
+  const int64_t r = c.size(0);
+  return MeshMotion::Rows(Eigen::Map<const MeshMotion::Rows>(c.data_ptr<float>(), r, c.numel() / r));
+}
+
+}  // namespace
+
 torch::Tensor MotionRows(const ModelBundle& bundle, const MeshMotion& motion) {
   torch::NoGradGuard no_grad;
   const int64_t F = motion.num_frames(), N = motion.num_vertices();
@@ -182,12 +193,8 @@ void ProjectOntoBasis(const ModelBundle& bundle, MeshMotion* motion) {
   torch::NoGradGuard no_grad;
   torch::Tensor vertices = WorldVertices(bundle, MotionRows(bundle, *motion));
   torch::Tensor joints = RegressJoints(bundle, vertices);
-  auto copy = [](const torch::Tensor& t, MeshMotion::Rows* rows) {
-    torch::Tensor c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();
-    *rows = Eigen::Map<const MeshMotion::Rows>(c.data_ptr<float>(), rows->rows(), rows->cols());
-  };
-  copy(vertices, &motion->vertices);
-  copy(joints, &motion->joints);
+  motion->vertices = ToRows(vertices);
+  motion->joints = ToRows(joints);
 }
 
 MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {
@@ -195,21 +202,16 @@ MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int 
   const int k = bundle.config.k;
   torch::Tensor vertices = WorldVertices(bundle, x0, k_prime);
   torch::Tensor joints = RegressJoints(bundle, vertices);
-  auto rows = [](const torch::Tensor& t) {
-    torch::Tensor c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();
-    const int64_t r = c.size(0);
-    return MeshMotion::Rows(Eigen::Map<const MeshMotion::Rows>(c.data_ptr<float>(), r, c.numel() / r));
-  };
   MeshMotion m;
   m.fps = bundle.fps;
-  m.vertices = rows(vertices);
-  m.joints = rows(joints);
-  m.root_rotation = rows(x0.select(1, k));
-  m.root_translation = rows(x0.select(1, k + 1));
+  m.vertices = ToRows(vertices);
+  m.joints = ToRows(joints);
+  m.root_rotation = ToRows(x0.select(1, k));
+  m.root_translation = ToRows(x0.select(1, k + 1));
   m.faces = bundle.body.TemplateMesh().faces;
   m.parents = bundle.body.parents;
   m.joint_names = bundle.body.joint_names;
-  m.rest_joints = rows(RestJoints(bundle).unsqueeze(0));  // [1, J * 3]
+  m.rest_joints = ToRows(RestJoints(bundle).unsqueeze(0));  // [1, J * 3]
   return m;
 }
 

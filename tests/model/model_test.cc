@@ -12,6 +12,7 @@
 #include "core/model/text_vocabulary.h"
 #include "core/spectral/tensor_transform.h"
 #include "core/util/file_util.h"
+#include "core/util/status_macros.h"
 #include "tests/testing/procedural_bodies.h"
 
 namespace smd {
@@ -286,12 +287,17 @@ std::string TempPath(const std::string& name) {
   return (std::filesystem::path(::testing::TempDir()) / name).string();
 }
 
+// Writes `bundle` to a temporary file called `name` and loads it back.
+absl::StatusOr<ModelBundle> SavedAndLoaded(ModelBundle& bundle, const std::string& name) {
+  const std::string path = TempPath(name);
+  SMD_RETURN_IF_ERROR(SaveModelBundle(bundle, path));
+  return LoadModelBundle(path, torch::kCPU);
+}
+
 TEST(ModelBundle, SavesAndLoadsExactly) {
   torch::manual_seed(6);
   ModelBundle bundle = TinyBundle();
-  const std::string path = TempPath("tiny.smdmodel");
-  ASSERT_TRUE(SaveModelBundle(bundle, path).ok());
-  absl::StatusOr<ModelBundle> loaded = LoadModelBundle(path, torch::kCPU);
+  absl::StatusOr<ModelBundle> loaded = SavedAndLoaded(bundle, "tiny.smdmodel");
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   EXPECT_EQ(loaded->action_names, bundle.action_names);
   EXPECT_EQ(loaded->vocabulary.words(), bundle.vocabulary.words());
@@ -306,9 +312,7 @@ TEST(ModelBundle, SavesAndLoadsExactly) {
 TEST(ModelBundle, CarriesTheShapeSpaceOfItsBodyModel) {
   const BodyModel& body = testing::SharedProceduralBody(2000);
   ModelBundle bundle = TinyBundle();
-  const std::string path = TempPath("shaped.smdmodel");
-  ASSERT_TRUE(SaveModelBundle(bundle, path).ok());
-  absl::StatusOr<ModelBundle> loaded = LoadModelBundle(path, torch::kCPU);
+  absl::StatusOr<ModelBundle> loaded = SavedAndLoaded(bundle, "shaped.smdmodel");
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   ASSERT_EQ(loaded->body.num_shape_components(), body.num_shape_components());
   EXPECT_EQ(loaded->body.shape_components[0].name, body.shape_components[0].name);
@@ -345,9 +349,7 @@ TEST(ModelBundle, CarriesTheShapeSpaceOfItsBodyModel) {
 TEST(ModelBundle, CarriesTheSkinningWeightsThatFootLockingBends) {
   const BodyModel& body = testing::SharedProceduralBody(2000);
   ModelBundle bundle = TinyBundle();
-  const std::string path = TempPath("skinned.smdmodel");
-  ASSERT_TRUE(SaveModelBundle(bundle, path).ok());
-  absl::StatusOr<ModelBundle> loaded = LoadModelBundle(path, torch::kCPU);
+  absl::StatusOr<ModelBundle> loaded = SavedAndLoaded(bundle, "skinned.smdmodel");
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   absl::StatusOr<LegRig> legs = loaded->body.Legs();
   ASSERT_TRUE(legs.ok()) << legs.status();
@@ -358,6 +360,7 @@ TEST(ModelBundle, CarriesTheSkinningWeightsThatFootLockingBends) {
   EXPECT_EQ(legs->legs[0].sole, loaded->body.left_foot);
 
   // Weights for another mesh, or not summing to 1, are refused at load.
+  const std::string path = TempPath("skinned.smdmodel");
   ModelBundle short_weights = TinyBundle();
   short_weights.body.skinning_weights = short_weights.body.skinning_weights.slice(0, 1);
   ASSERT_TRUE(SaveModelBundle(short_weights, path).ok());
