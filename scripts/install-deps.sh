@@ -24,7 +24,7 @@
 #                    Compose stack (no Docker engine here; ../shared/docs/CONTAINERS.md)
 #   node + npm     - web/: three.js for the viewer, the Khronos glTF validator, playwright-core,
 #                    the Kubernetes schema validator
-#   kubectl        - renders deploy/k8s overlays offline in the tests
+#   kubectl        - renders deploy/k8s overlays offline in the tests (Debian's, and any other)
 #
 # SMD_DEPS=build installs only what building the binaries needs (the container image's
 # builder stage, Dockerfile): no test tools, browser or Node packages.
@@ -87,11 +87,27 @@ if ! command -v npm >/dev/null 2>&1; then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
 fi
-# kubectl renders the Kubernetes overlays offline (kubectl kustomize) in the tests. Any
-# kubectl will do; Debian's is kubernetes-client.
+# kubectl renders the Kubernetes overlays offline (kubectl kustomize) in the tests. They
+# render with Debian's kubectl (kubernetes-client 1.20, whose kustomize is v2, the oldest a
+# user can have) and with any other kubectl on PATH. With no kubectl on PATH the package is
+# installed; when another one owns /usr/bin/kubectl (a package of its own, e.g. Google
+# Cloud's), Debian's is unpacked beside it into /opt/smd/kubernetes-client instead of
+# replacing it (tests/deploy/manifests_test.cc looks in both places).
 if ! command -v kubectl >/dev/null 2>&1; then
   echo "install-deps: installing kubernetes-client (kubectl)"
   $SUDO apt-get install -y -qq --no-install-recommends kubernetes-client
+fi
+debian_kubectl_dir=/opt/smd/kubernetes-client
+if ! dpkg-query -W -f='${Status}' kubernetes-client 2>/dev/null | grep -q "install ok installed" && \
+   [ ! -x "$debian_kubectl_dir/usr/bin/kubectl" ]; then
+  echo "install-deps: unpacking Debian's kubernetes-client into $debian_kubectl_dir"
+  kubectl_deb_dir="$(mktemp -d)"
+  chmod 777 "$kubectl_deb_dir"  # apt-get download runs as _apt where it can
+  (cd "$kubectl_deb_dir" && $SUDO apt-get download -qq kubernetes-client 2>/dev/null || \
+     { $SUDO apt-get update -qq && $SUDO apt-get download -qq kubernetes-client; })
+  $SUDO mkdir -p "$debian_kubectl_dir"
+  $SUDO dpkg-deb -x "$kubectl_deb_dir"/kubernetes-client_*.deb "$debian_kubectl_dir"
+  rm -rf "$kubectl_deb_dir"
 fi
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [ ! -d "$repo_root/web/node_modules" ] || \

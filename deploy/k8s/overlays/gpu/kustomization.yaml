@@ -2,7 +2,10 @@
 # model on cuda, more rows per step (a GPU forward costs about the same up to many rows).
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
-resources:
+# `bases:`, not `resources:`, for the directory: Debian's kubectl (1.20, kustomize v2)
+# loads only files from `resources`; kustomize v5 still reads `bases` (with a deprecation
+# warning). tests/deploy/manifests_test.cc renders with both.
+bases:
   - ../../base
 images:
   - name: smd
