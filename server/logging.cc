@@ -2,37 +2,16 @@
 
 #include <chrono>
 #include <ctime>
-#include <iterator>
 #include <memory>
+#include <string>
 #include <string_view>
 
+#include "nlohmann/json.hpp"
 #include "spdlog/pattern_formatter.h"
 #include "spdlog/sinks/stdout_sinks.h"
 
 namespace smd::server {
 namespace {
-
-void Put(std::string_view s, spdlog::memory_buf_t& out) { out.append(s.data(), s.data() + s.size()); }
-
-void AppendJsonString(std::string_view s, spdlog::memory_buf_t& out) {
-  out.push_back('"');
-  for (char c : s) {
-    switch (c) {
-      case '"': Put("\\\"", out); break;
-      case '\\': Put("\\\\", out); break;
-      case '\n': Put("\\n", out); break;
-      case '\r': Put("\\r", out); break;
-      case '\t': Put("\\t", out); break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          fmt::format_to(std::back_inserter(out), "\\u{:04x}", static_cast<int>(c));
-        } else {
-          out.push_back(c);
-        }
-    }
-  }
-  out.push_back('"');
-}
 
 // One JSON object per line: time (UTC, ms), level, request_id when the message starts
 // with "[id] ", msg.
@@ -43,23 +22,29 @@ class JsonFormatter final : public spdlog::formatter {
     const std::time_t seconds = static_cast<std::time_t>(ms.count() / 1000);
     std::tm utc{};
     gmtime_r(&seconds, &utc);
-    fmt::format_to(std::back_inserter(dest), "{{\"time\":\"{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z\",\"level\":",
-                   utc.tm_year + 1900, utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
-                   static_cast<int>(ms.count() % 1000));
+    // ordered_json keeps the fields in the order they are set.
+    nlohmann::ordered_json line;
+    line["time"] = fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", utc.tm_year + 1900,
+                               utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
+                               static_cast<int>(ms.count() % 1000));
     const spdlog::string_view_t level = spdlog::level::to_string_view(msg.level);
-    AppendJsonString(std::string_view(level.data(), level.size()), dest);
+    line["level"] = std::string(level.data(), level.size());
     std::string_view payload(msg.payload.data(), msg.payload.size());
     if (payload.size() > 2 && payload.front() == '[') {
       const size_t close = payload.find("] ");
       if (close != std::string_view::npos && payload.find(' ') > close) {
-        Put(",\"request_id\":", dest);
-        AppendJsonString(payload.substr(1, close - 1), dest);
+        line["request_id"] = std::string(payload.substr(1, close - 1));
         payload.remove_prefix(close + 2);
       }
     }
-    Put(",\"msg\":", dest);
-    AppendJsonString(payload, dest);
-    Put("}\n", dest);
+    line["msg"] = std::string(payload);
+    // Messages quote what clients sent (request ids, texts): bytes that are not UTF-8
+    // become U+FFFD instead of dump() throwing, so every line stays valid JSON.
+    const std::string text =
+        line.dump(/*indent=*/-1, /*indent_char=*/' ', /*ensure_ascii=*/false,
+                  nlohmann::ordered_json::error_handler_t::replace);
+    dest.append(text.data(), text.data() + text.size());
+    dest.push_back('\n');
   }
   std::unique_ptr<spdlog::formatter> clone() const override { return std::make_unique<JsonFormatter>(); }
 };

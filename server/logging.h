@@ -1,7 +1,8 @@
 // smd-server's log lines, on stderr: human text or one JSON object per line for log
 // collectors. Lines about one request start with "[request-id] " (see RequestLog); the
 // JSON format lifts that prefix into a "request_id" field, so every line of a request can
-// be found by its id in either format.
+// be found by its id in either format. JSON lines are written by nlohmann-json; bytes in a
+// message that are not UTF-8 are replaced by U+FFFD, so every line parses.
 //
 //   text: 2026-12-15 01:02:03.456 info [r42] accepted: 60 frames, ddim-50, queue position 0
 //   json: {"time":"2026-12-15T01:02:03.456Z","level":"info","request_id":"r42","msg":"accepted: ..."}
