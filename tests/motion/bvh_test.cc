@@ -1,10 +1,15 @@
 #include "core/motion/bvh.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/motion/cmu_clips.h"
 #include "tests/testing/shared_data.h"
 
 namespace smd {
@@ -132,35 +137,56 @@ INSTANTIATE_TEST_SUITE_P(
         BadBvh{"not_bvh", "hello", "bad.bvh:1: expected 'HIERARCHY', found 'hello'"}),
     [](const ::testing::TestParamInfo<BadBvh>& info) { return std::string(info.param.name); });
 
-// All but one clip use the Daz/Poser skeleton at 120 fps with a T-pose first frame;
-// 16_01 is a 30 fps conversion with CMU's own ASF skeleton (lhipjoint, lfemur, ...).
+// The 153 CMU clips of both folders (cmu-mocap/README): bvh/ in centimetres, 89 clips in
+// the Daz/Poser skeleton (hip, abdomen, ...) and 16_01 in CMU's own ASF skeleton
+// (lhipjoint, lfemur, ...); bvh-mb/ in the MotionBuilder-style skeleton (Hips, LeftUpLeg,
+// ...) in CMU's ASF units (1/0.45 inch). 120 fps, except subjects 60 and 61 (60 fps, as
+// CMU's index lists them) and 16_01 (30 fps).
 TEST(Bvh, EveryCmuClipParsesWithAStandingHip) {
   SMD_SHARED_FILE_OR_SKIP(tsv, "cmu-mocap/descriptions.tsv");
-  const std::string dir = std::filesystem::path(tsv).parent_path().string() + "/bvh";
-  int clips = 0, asf_skeleton_clips = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (entry.path().extension() != ".bvh") continue;
-    absl::StatusOr<BvhMotion> m = ReadBvh(entry.path().string());
+  SMD_SHARED_FILE_OR_SKIP(tsv_mb, "cmu-mocap/bvh-mb/descriptions.tsv");
+  absl::StatusOr<std::vector<testing::CmuClip>> clips = testing::ListCmuClips(testing::SharedDataDirectory());
+  ASSERT_TRUE(clips.ok()) << clips.status();
+  std::map<std::string, int> per_skeleton;
+  int with_rest_frame = 0;
+  for (const testing::CmuClip& clip : *clips) {
+    SCOPED_TRACE(clip.path);
+    absl::StatusOr<BvhMotion> m = ReadBvh(clip.path);
     ASSERT_TRUE(m.ok()) << m.status();
-    EXPECT_GT(m->num_frames(), 10) << entry.path();
-    ASSERT_GE(m->FindJoint("hip"), 0) << entry.path();
-    if (m->FindJoint("abdomen") < 0) {
-      EXPECT_EQ(entry.path().filename(), "16_01.bvh");
-      EXPECT_NEAR(m->fps(), 30.0, 0.01);
-      ++asf_skeleton_clips;
-      ++clips;
-      continue;
+    EXPECT_GT(m->num_frames(), 10);
+    EXPECT_FALSE(clip.description.empty()) << "not in its folder's descriptions.tsv";
+    const std::string skeleton = m->FindJoint("abdomen") >= 0    ? "daz"
+                                 : m->FindJoint("lfemur") >= 0   ? "asf"
+                                 : m->FindJoint("LeftUpLeg") >= 0 ? "mb"
+                                                                  : "unknown";
+    ++per_skeleton[clip.folder + "/" + skeleton];
+    ASSERT_GE(m->FindJoint(clip.folder == "bvh" ? "hip" : "Hips"), 0);
+    const std::string subject = clip.stem.substr(0, clip.stem.find('_'));
+    const double fps = skeleton == "asf" ? 30.0 : (subject == "60" || subject == "61") ? 60.0 : 120.0;
+    EXPECT_NEAR(m->fps(), fps, 0.01);
+    // Frame 0 is the rest pose the conversion adds (all but 16_01), with the hip about
+    // 85-95 cm (bvh/) or 17-18 units of 5.64 cm (bvh-mb/) above the feet.
+    if (testing::FirstFrameIsAddedRestPose(*m)) {
+      ++with_rest_frame;
+      const std::vector<Eigen::Vector3d> p = BvhGlobalPositions(*m, 0);
+      double lowest = 1e9;
+      for (const auto& q : p) lowest = std::min(lowest, q.y());
+      const double hip = p[0].y() - lowest;
+      if (clip.folder == "bvh") {
+        EXPECT_NEAR(hip, 90.0, 10.0);
+      } else {
+        EXPECT_NEAR(hip, 17.5, 1.0);
+      }
+    } else {
+      EXPECT_EQ(clip.stem, "16_01") << "frame 0 to 1 changes by " << testing::LargestPoseChange(*m, 0, 1)
+                                    << " hip heights";
     }
-    EXPECT_NEAR(m->fps(), 120.0, 0.01) << entry.path();
-    // Frame 0 is the T-pose the conversion adds: hip about 85 cm above the feet.
-    const std::vector<Eigen::Vector3d> p = BvhGlobalPositions(*m, 0);
-    double lowest = 1e9;
-    for (const auto& q : p) lowest = std::min(lowest, q.y());
-    EXPECT_NEAR(p[m->FindJoint("hip")].y() - lowest, 85.0, 15.0) << entry.path();
-    ++clips;
   }
-  EXPECT_EQ(clips, 52);
-  EXPECT_EQ(asf_skeleton_clips, 1);
+  EXPECT_EQ(clips->size(), 153u);
+  EXPECT_EQ(per_skeleton["bvh/daz"], 89);
+  EXPECT_EQ(per_skeleton["bvh/asf"], 1);
+  EXPECT_EQ(per_skeleton["bvh-mb/mb"], 63);
+  EXPECT_EQ(with_rest_frame, 152);
 }
 
 }  // namespace
