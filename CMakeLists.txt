@@ -20,6 +20,9 @@ endif()
 
 option(SMD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SMD_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# libFuzzer targets (fuzz/, with clang++): a build directory of its own that builds only
+# them (scripts/fuzz.sh configures build-fuzz). Off: the gcc build is unchanged.
+option(SMD_FUZZ "Build only the libFuzzer targets in fuzz/ (needs clang++)" OFF)
 
 find_package(Torch REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -32,6 +35,11 @@ find_package(ZLIB REQUIRED)
 find_package(TinyGLTF REQUIRED)  # Debian's shared build of tinygltf (libtinygltf-dev)
 find_package(BLAS REQUIRED)
 find_library(LAPACKE_LIBRARY lapacke REQUIRED)
+
+if(SMD_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 add_subdirectory(core)
 add_subdirectory(server)

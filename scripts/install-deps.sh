@@ -20,6 +20,7 @@
 #   prometheus     - a real Prometheus scrapes smd-server in the integration tests
 #   python3-grpcio - an independent gRPC client (Python stubs generated from the .proto)
 #   chromium       - the viewer test drives a real headless browser (playwright-core)
+#   clang          - libFuzzer, AddressSanitizer, UBSan for the fuzz targets (scripts/fuzz.sh)
 #   podman ...     - the container test builds and runs the Dockerfile's image and the
 #                    Compose stack (no Docker engine here; ../shared/docs/CONTAINERS.md)
 #   node + npm     - web/: three.js for the viewer, the Khronos glTF validator, playwright-core,
@@ -43,6 +44,7 @@ build_packages=(
 )
 test_packages=(
   openssl prometheus python3-grpcio python3-protobuf
+  clang libclang-rt-14-dev
   chromium
   podman runc debootstrap podman-compose
 )

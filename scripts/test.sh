@@ -30,3 +30,9 @@ if [ -n "$deps_pid" ] && ! wait "$deps_pid"; then
 fi
 cd "$build_dir"
 ctest --output-on-failure --no-tests=error -j "${SMD_JOBS:-$(nproc)}" --timeout 900
+# In CI (or with SMD_FUZZ_TESTS=1), the fuzz targets after the tests: a clang build in
+# build-fuzz and every target for 30 s (scripts/fuzz.sh); any finding fails the command.
+if [ "${CI:-}" = "true" ] || [ "${SMD_FUZZ_TESTS:-0}" = "1" ]; then
+  cd - >/dev/null
+  SMD_BUILD_DIR="$build_dir" scripts/fuzz.sh
+fi

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -82,6 +83,11 @@ absl::StatusOr<Mesh> ParseObj(absl::string_view text, absl::string_view source) 
           return LineError(source, line_number,
                            absl::StrCat("relative face index ", index, " points before the "
                                         "first vertex (", vertex_count, " read so far)"));
+        }
+        // Faces are int32 (mesh.h); a larger index could only wrap to a wrong vertex.
+        if (resolved > std::numeric_limits<int32_t>::max()) {
+          return LineError(source, line_number,
+                           absl::StrCat("face index ", index, " is out of range"));
         }
         for (int64_t previous : polygon) {
           if (previous == resolved) {

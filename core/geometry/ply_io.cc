@@ -1,7 +1,9 @@
 #include "core/geometry/ply_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -200,10 +202,17 @@ absl::StatusOr<Mesh> ParsePly(absl::string_view bytes, absl::string_view source)
         return absl::InvalidArgumentError(absl::StrCat(source, ": vertex element lacks x, y or z"));
       }
       vertex_count = element.count;
-      positions.reserve(static_cast<size_t>(element.count) * 3);
+      // Every vertex takes at least a byte of the body: a header's count cannot make
+      // this reserve more than the file could hold.
+      positions.reserve(static_cast<size_t>(std::min<int64_t>(element.count, bytes.size())) * 3);
     }
     if (is_face && index_property < 0) {
       return absl::InvalidArgumentError(absl::StrCat(source, ": face element has no vertex_indices list"));
+    }
+    if (element.properties.empty() && element.count > 0) {
+      // Its rows would read nothing, so any count would "parse" (and take as long as it says).
+      return absl::InvalidArgumentError(absl::StrCat(source, ": element '", element.name, "' has ",
+                                                     element.count, " rows but no properties"));
     }
     for (int64_t row = 0; row < element.count; ++row) {
       const std::string what = absl::StrCat(element.name, " ", row);
@@ -215,7 +224,10 @@ absl::StatusOr<Mesh> ParsePly(absl::string_view bytes, absl::string_view source)
           double count_value;
           absl::Status s = reader.Read(*p.count_type, what, &count_value);
           if (!s.ok()) return s;
-          if (count_value < 0 || count_value != std::floor(count_value)) {
+          // A float count type can hold any value; more than int32 items cannot be in a file
+          // that fits in memory, and would not convert to int64 beyond 2^63.
+          if (count_value < 0 || count_value != std::floor(count_value) ||
+              count_value > std::numeric_limits<int32_t>::max()) {
             return reader.Error(absl::StrCat(what, ": bad list length"));
           }
           const int64_t count = static_cast<int64_t>(count_value);
@@ -229,11 +241,13 @@ absl::StatusOr<Mesh> ParsePly(absl::string_view bytes, absl::string_view source)
             if (!s.ok()) return s;
             if (!indices) continue;
             if (value != std::floor(value)) return reader.Error(absl::StrCat(what, ": non-integer vertex index"));
-            const int64_t index = static_cast<int64_t>(value);
-            if (index < 0 || (vertex_count >= 0 && index >= vertex_count)) {
-              return reader.Error(absl::StrCat(what, ": vertex index ", index, " out of range (file has ",
+            // Range-checked as a double first: a float or double index may not fit an integer.
+            if (value < 0 || value > std::numeric_limits<int32_t>::max() ||
+                (vertex_count >= 0 && value >= static_cast<double>(vertex_count))) {
+              return reader.Error(absl::StrCat(what, ": vertex index ", value, " out of range (file has ",
                                                vertex_count < 0 ? 0 : vertex_count, " vertices)"));
             }
+            const int64_t index = static_cast<int64_t>(value);
             for (int64_t previous : polygon) {
               if (previous == index) return reader.Error(absl::StrCat(what, ": face repeats vertex ", index));
             }

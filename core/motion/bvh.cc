@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "core/geometry/internal/number_parse.h"
@@ -13,6 +14,12 @@ namespace smd {
 namespace {
 
 constexpr double kDegrees = M_PI / 180.0;
+// Real skeletons nest a few dozen joints deep; the parser recurses once per level, so a
+// bound keeps a hostile file from overflowing the stack.
+constexpr int kMaxJointDepth = 256;
+// Seconds. Resampling makes duration * fps frames, so an absurd frame time would ask for
+// an absurd allocation; real files use 1/24 s to 1/480 s.
+constexpr double kMaxFrameTime = 10.0;
 
 struct Token {
   absl::string_view text;
@@ -128,11 +135,15 @@ int AxisIndex(BvhChannel c) {
 
 // Parses "{ OFFSET .. [CHANNELS ..] (JOINT ..)* [End Site {..}] }" after a joint name.
 absl::Status ParseJointBody(Tokenizer& tok, int parent, const std::string& name,
-                            bool end_site, int* channel_count, BvhMotion* motion) {
+                            bool end_site, int depth, int* channel_count, BvhMotion* motion) {
   SMD_ASSIGN_OR_RETURN(Token open, tok.Next("'{'"));
   if (open.text != "{") {
     return tok.Error(open.line, absl::StrCat("expected '{' after joint '", name, "', found '",
                                              open.text, "'"));
+  }
+  if (depth > kMaxJointDepth) {
+    return tok.Error(open.line, absl::StrCat("joint '", name, "' is nested more than ",
+                                             kMaxJointDepth, " levels deep"));
   }
   const int index = static_cast<int>(motion->joints.size());
   motion->joints.push_back({name, parent, {0, 0, 0}, {}, *channel_count, end_site});
@@ -166,11 +177,12 @@ absl::Status ParseJointBody(Tokenizer& tok, int parent, const std::string& name,
     } else if (t.text == "JOINT") {
       if (end_site) return tok.Error(t.line, "End Site cannot have child joints");
       SMD_ASSIGN_OR_RETURN(Token child, tok.RestOfLine("joint name"));
-      SMD_RETURN_IF_ERROR(ParseJointBody(tok, index, std::string(child.text), false,
+      SMD_RETURN_IF_ERROR(ParseJointBody(tok, index, std::string(child.text), false, depth + 1,
                                          channel_count, motion));
     } else if (t.text == "End") {
       SMD_RETURN_IF_ERROR(tok.Expect("Site"));
-      SMD_RETURN_IF_ERROR(ParseJointBody(tok, index, name + "_end", true, channel_count, motion));
+      SMD_RETURN_IF_ERROR(
+          ParseJointBody(tok, index, name + "_end", true, depth + 1, channel_count, motion));
     } else {
       return tok.Error(t.line, absl::StrCat("unexpected '", t.text, "' in joint '", name, "'"));
     }
@@ -201,7 +213,8 @@ absl::StatusOr<BvhMotion> ParseBvh(absl::string_view text, absl::string_view sou
   SMD_RETURN_IF_ERROR(tok.Expect("ROOT"));
   SMD_ASSIGN_OR_RETURN(Token root, tok.RestOfLine("root joint name"));
   int channels = 0;
-  SMD_RETURN_IF_ERROR(ParseJointBody(tok, -1, std::string(root.text), false, &channels, &motion));
+  SMD_RETURN_IF_ERROR(
+      ParseJointBody(tok, -1, std::string(root.text), false, /*depth=*/0, &channels, &motion));
   SMD_ASSIGN_OR_RETURN(Token motion_token, tok.Next("MOTION"));
   if (motion_token.text == "ROOT") {
     return tok.Error(motion_token.line, "files with several ROOT hierarchies are not supported");
@@ -220,12 +233,26 @@ absl::StatusOr<BvhMotion> ParseBvh(absl::string_view text, absl::string_view sou
   if (motion.frame_time <= 0) {
     return absl::InvalidArgumentError(absl::StrCat(source, ": frame time must be positive"));
   }
+  if (motion.frame_time > kMaxFrameTime) {
+    return absl::InvalidArgumentError(absl::StrCat(source, ": frame time ", motion.frame_time,
+                                                   " s is implausible (at most ", kMaxFrameTime,
+                                                   " s)"));
+  }
 
+  // One frame per line: a count beyond the lines left is wrong, and is checked before
+  // allocating frames x channels values for it.
+  const auto& lines = tok.lines();
+  const int first_frame_line = tok.NextLine();
+  const int64_t lines_left = static_cast<int64_t>(lines.size()) - first_frame_line;
+  if (frames > static_cast<double>(lines_left)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s: 'Frames: %.0f' but the file has only %d lines after the header", source, frames,
+        lines_left));
+  }
   const int frame_count = static_cast<int>(frames);
   motion.values.resize(frame_count, channels);
   int frame = 0;
-  const auto& lines = tok.lines();
-  for (int line = tok.NextLine(); line < static_cast<int>(lines.size()); ++line) {
+  for (int line = first_frame_line; line < static_cast<int>(lines.size()); ++line) {
     const std::vector<absl::string_view> values =
         absl::StrSplit(lines[line], absl::ByAnyChar(" \t\r"), absl::SkipEmpty());
     if (values.empty()) continue;

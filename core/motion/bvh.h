@@ -48,7 +48,7 @@ struct BvhMotion {
 // Parses BVH text; `source` names it in "file:line: problem" errors (INVALID_ARGUMENT):
 // unknown keywords, unbalanced braces, bad channel names or counts, malformed or
 // non-finite numbers, a frame line with the wrong number of values, a frame count that
-// disagrees with the data, a non-positive frame time.
+// disagrees with the data, a frame time outside (0, 10] s, joints nested over 256 deep.
 absl::StatusOr<BvhMotion> ParseBvh(absl::string_view text, absl::string_view source);
 absl::StatusOr<BvhMotion> ReadBvh(const std::string& path);
 

@@ -67,7 +67,8 @@ class ByteReader {
   absl::Status GetArray(absl::string_view field, T* out, size_t count) {
     absl::Status s = Need(field, count * sizeof(T));
     if (!s.ok()) return s;
-    std::memcpy(out, bytes_.data() + pos_, count * sizeof(T));
+    // memcpy's pointers must be valid even for 0 bytes; an empty vector's data() is null.
+    if (count > 0) std::memcpy(out, bytes_.data() + pos_, count * sizeof(T));
     pos_ += count * sizeof(T);
     return absl::OkStatus();
   }
