@@ -20,6 +20,7 @@
 #include "core/motion/joint_mapping.h"
 #include "core/motion/motion_descriptions.h"
 #include "core/util/status_macros.h"
+#include "tests/motion/cmu_clips.h"
 #include "tests/testing/shared_data.h"
 #include "tests/testing/tiny_smpl_body.h"
 
@@ -482,7 +483,14 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
     // below the motion. Its retarget faithfully measures 1.10 m (procedural) / 1.16 m
     // (MakeHuman), so only its height bound is relaxed.
     const bool damaged = stem == "09_10";
-    EXPECT_GE(check.height, damaged ? 1.0f : 1.4f) << path;
+    // A clip spent in a deep stance is shorter by how far its hip drops, measured in the
+    // BVH itself (testing::MedianStance): the bound is on the height with that drop, at
+    // the target's hip height, added back. martial_10 (karate stances) keeps its hip at
+    // 0.67 of its rest height at the median frame and measures 1.37 m; walks and dances
+    // stand at 0.84-1.0.
+    const double stance = testing::MedianStance(*bvh);
+    const float crouch = static_cast<float>(report.target_hip_height * std::max(0.0, 1.0 - stance));
+    EXPECT_GE(check.height + crouch, damaged ? 1.0f : 1.4f) << path << ": stance " << stance;
     EXPECT_LE(check.height, 2.1f) << path;
     // Contact grounding lifts any frame that would sink: no frame penetrates the ground
     // (beyond float rounding).

@@ -95,6 +95,27 @@ inline bool FirstFrameIsAddedRestPose(const BvhMotion& bvh) {
   return bvh.num_frames() >= 2 && LargestPoseChange(bvh, 0, 1) > 0.1;
 }
 
+// The performer's stance: the median over frames (after frame 0) of the root's height
+// above the clip's lowest joint, as a fraction of that height at rest (all rotations
+// zero). About 0.9-1.0 for walking and standing; a deep stance bends the knees and lowers
+// it (martial_10's karate stances: 0.67).
+inline double MedianStance(const BvhMotion& bvh) {
+  auto hip_height = [](const std::vector<Eigen::Vector3d>& p) {
+    double lowest = p[0].y();
+    for (const Eigen::Vector3d& q : p) lowest = std::min(lowest, q.y());
+    return p[0].y() - lowest;
+  };
+  BvhMotion rest = bvh;
+  rest.values = Eigen::MatrixXd::Zero(1, bvh.values.cols());
+  const double at_rest = std::max(1e-9, hip_height(BvhGlobalPositions(rest, 0)));
+  std::vector<double> ratios;
+  for (int f = std::min(1, bvh.num_frames() - 1); f < bvh.num_frames(); ++f) {
+    ratios.push_back(hip_height(BvhGlobalPositions(bvh, f)) / at_rest);
+  }
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
 }  // namespace smd::testing
 
 #endif  // SMD_TESTS_MOTION_CMU_CLIPS_H_
