@@ -3,6 +3,11 @@
 # needs no edit here. CONFIGURE_DEPENDS re-globs on every build.
 file(GLOB_RECURSE SMD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(smd_core ${SMD_CORE_SOURCES})
+# libzip (libzip-dev) is the ZIP container under .npz (core/util/npz.cc). Through
+# pkg-config: Debian's libzip CMake config also imports zipcmp and friends and fails
+# unless the zip-tools package is installed too.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 target_include_directories(smd_core PUBLIC ${PROJECT_SOURCE_DIR})
 # EIGEN_USE_BLAS sends Eigen's dense products (Spectra's restarts, the transforms) to
 # OpenBLAS: several times faster on these machines than Eigen's own kernels. It must be
@@ -18,6 +23,7 @@ target_link_libraries(smd_core
   PRIVATE
     nlohmann_json::nlohmann_json
     TinyGLTF::TinyGLTF
+    PkgConfig::LIBZIP
     ZLIB::ZLIB
     ${LAPACKE_LIBRARY}
     ${BLAS_LIBRARIES}

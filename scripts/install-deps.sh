@@ -13,6 +13,7 @@
 #   abseil/spdlog  - Status/StatusOr, flags, logging
 #   gtest/benchmark- tests and benchmarks
 #   cli11/json     - command-line parsing of the smd tool, JSON manifests
+#   libzip         - the ZIP container of .npz files (SMPL models, AMASS, NPZ export)
 #   tinygltf       - glTF 2.0 (.glb) motion export
 #   grpc/protobuf  - smd-server and smd-client (gRPC 1.51, Protobuf 3.21, protoc plugin)
 #   cpp-httplib    - the server's /metrics HTTP endpoint (prometheus-cpp is not in Debian 12)
@@ -38,7 +39,7 @@ build_packages=(
   libeigen3-dev libspectra-dev liblapacke-dev
   libabsl-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev zlib1g-dev libtinygltf-dev
+  libcli11-dev nlohmann-json3-dev zlib1g-dev libtinygltf-dev libzip-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libcpp-httplib-dev
 )

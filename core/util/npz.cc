@@ -1,16 +1,24 @@
 #include "core/util/npz.h"
 
+#include <zip.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstring>
+#include <ctime>
+#include <filesystem>
 #include <limits>
+#include <memory>
+#include <set>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/util/checksum.h"
 #include "core/util/file_util.h"
-#include "core/util/internal/zip.h"
 #include "core/util/status_macros.h"
 
 namespace smd {
@@ -254,6 +262,218 @@ std::vector<Out> Convert(const NpyArray& a) {
   return out;
 }
 
+// ---- The ZIP container, through libzip ----------------------------------------------------
+
+// The end-of-central-directory record of an archive with no entries (PKWARE APPNOTE
+// 4.3.16: signature, then zeros): the smallest zip archive there is.
+constexpr absl::string_view kEmptyZip("PK\x05\x06\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0", 22);
+// rw-r--r--, in the high half of the external attributes as Unix zip tools write it.
+constexpr uint32_t kUnixFileMode = 0100644;
+// Deflate expands at most about 1032:1 (258-byte matches in 2-bit codes): the most an
+// entry's data can honestly inflate to, used to bound what is reserved up front.
+constexpr uint64_t kMaxDeflateRatio = 1032;
+
+struct ZipArchiveDiscard {
+  void operator()(zip_t* archive) const { zip_discard(archive); }
+};
+struct ZipSourceFree {
+  void operator()(zip_source_t* source) const { zip_source_free(source); }
+};
+struct ZipFileClose {
+  void operator()(zip_file_t* file) const { zip_fclose(file); }
+};
+using ZipArchivePtr = std::unique_ptr<zip_t, ZipArchiveDiscard>;
+using ZipSourcePtr = std::unique_ptr<zip_source_t, ZipSourceFree>;  // one reference
+using ZipFilePtr = std::unique_ptr<zip_file_t, ZipFileClose>;
+
+// A zip_error_t that is initialised and finalised. Not copyable.
+class ZipError {
+ public:
+  ZipError() { zip_error_init(&error_); }
+  ~ZipError() { zip_error_fini(&error_); }
+  ZipError(const ZipError&) = delete;
+  ZipError& operator=(const ZipError&) = delete;
+  zip_error_t* get() { return &error_; }
+
+ private:
+  zip_error_t error_;
+};
+
+// 1980-01-01 00:00 local time, which libzip stores as the MS-DOS date and time of that
+// name (the earliest representable): every entry gets it, so equal arrays give equal bytes.
+time_t DosEpoch() {
+  std::tm tm{};
+  tm.tm_year = 80;
+  tm.tm_mon = 0;
+  tm.tm_mday = 1;
+  tm.tm_isdst = -1;
+  return std::mktime(&tm);
+}
+
+absl::Status TooShortForZip(uint64_t size, absl::string_view source) {
+  return absl::DataLossError(
+      absl::StrCat(source, ": ", size, " bytes is too short for a zip archive"));
+}
+
+// `where` and what libzip's `error` means for an archive: DATA_LOSS (or `fallback`) for
+// a damaged archive, UNIMPLEMENTED for features smd refuses, the errno's code for files.
+absl::Status ArchiveStatus(zip_error_t* error, absl::string_view where,
+                           absl::StatusCode fallback = absl::StatusCode::kDataLoss) {
+  const int code = zip_error_code_zip(error);
+  const std::string detail = absl::StrCat(" (libzip: ", zip_error_strerror(error), ")");
+  switch (code) {
+    case ZIP_ER_NOZIP:
+      return absl::DataLossError(absl::StrCat(
+          where, ": not a zip archive (no end-of-central-directory record or a bad local "
+                 "header signature; bad magic or truncated file)", detail));
+    case ZIP_ER_INCONS:
+      return absl::DataLossError(absl::StrCat(
+          where, ": inconsistent zip archive (the central directory and the local headers "
+                 "disagree, or data lies outside the file); truncated or corrupt", detail));
+    case ZIP_ER_EXISTS:  // ZIP_CHECKCONS refuses a name that appears twice
+      return absl::DataLossError(
+          absl::StrCat(where, ": an entry name appears twice", detail));
+    case ZIP_ER_MULTIDISK:
+      return absl::UnimplementedError(
+          absl::StrCat(where, ": multi-disk zip archives are not supported", detail));
+    case ZIP_ER_COMPNOTSUPP:
+    case ZIP_ER_ENCRNOTSUPP:
+    case ZIP_ER_OPNOTSUPP:
+      return absl::UnimplementedError(absl::StrCat(where, ": not supported", detail));
+    case ZIP_ER_MEMORY:
+      return absl::ResourceExhaustedError(absl::StrCat(where, ": out of memory", detail));
+    default:
+      break;
+  }
+  if (zip_error_system_type(error) == ZIP_ET_SYS) {
+    const int err = zip_error_code_system(error);
+    const std::string message = absl::StrCat(where, ": ", std::strerror(err), detail);
+    if (err == ENOENT) return absl::NotFoundError(message);
+    if (err == EACCES || err == EPERM) return absl::PermissionDeniedError(message);
+    return absl::InternalError(message);
+  }
+  return absl::Status(fallback, absl::StrCat(where, ":", detail));
+}
+
+// The same for an error while reading one entry's data; `partial` is what was read before
+// it (all of it when the CRC-32 check at the end fails).
+absl::Status EntryStatus(zip_error_t* error, const zip_stat_t& stat, const std::string& partial,
+                         absl::string_view where) {
+  switch (zip_error_code_zip(error)) {
+    case ZIP_ER_CRC: {
+      const uint32_t crc = Crc32(partial.data(), partial.size());
+      return absl::DataLossError(absl::StrCat(where, ": CRC-32 mismatch (stored ",
+                                              absl::Hex(stat.crc), ", computed ", absl::Hex(crc),
+                                              "); the file is corrupt"));
+    }
+    case ZIP_ER_ZLIB:
+    case ZIP_ER_COMPRESSED_DATA:
+      return absl::DataLossError(absl::StrCat(where, ": deflate data is corrupt or truncated",
+                                              " (libzip: ", zip_error_strerror(error), ")"));
+    case ZIP_ER_EOF:
+    case ZIP_ER_READ:
+    case ZIP_ER_INCONS:
+      return absl::DataLossError(absl::StrCat(where, ": data (", stat.comp_size,
+                                              " bytes) runs past the end; truncated file",
+                                              " (libzip: ", zip_error_strerror(error), ")"));
+    default:
+      return ArchiveStatus(error, where);
+  }
+}
+
+// Entry `index` of `archive` uncompressed, its size and CRC-32 checked. `archive_size`
+// (bytes) bounds what a corrupt directory can make it reserve.
+absl::StatusOr<std::string> ReadEntry(zip_t* archive, zip_uint64_t index, const zip_stat_t& stat,
+                                      uint64_t archive_size, absl::string_view where) {
+  if ((stat.valid & ZIP_STAT_ENCRYPTION_METHOD) && stat.encryption_method != ZIP_EM_NONE) {
+    return absl::UnimplementedError(absl::StrCat(where, ": encrypted entries are not supported"));
+  }
+  if (stat.comp_method != ZIP_CM_STORE && stat.comp_method != ZIP_CM_DEFLATE) {
+    return absl::UnimplementedError(absl::StrCat(where, ": compression method ", stat.comp_method,
+                                                 " is not supported (only stored and deflated)"));
+  }
+  if (stat.comp_method == ZIP_CM_STORE && stat.comp_size != stat.size) {
+    return absl::DataLossError(absl::StrCat(where, ": stored entry has compressed size ",
+                                            stat.comp_size, " but size ", stat.size));
+  }
+  ZipFilePtr file(zip_fopen_index(archive, index, 0));
+  if (file == nullptr) return EntryStatus(zip_get_error(archive), stat, "", where);
+
+  const uint64_t ratio = stat.comp_method == ZIP_CM_STORE ? 1 : kMaxDeflateRatio;
+  const uint64_t plausible = std::min(stat.comp_size, archive_size) * ratio + 1024;
+  std::string data;
+  data.reserve(std::min(stat.size, plausible));
+  constexpr uint64_t kChunk = uint64_t{1} << 20;
+  while (true) {
+    const uint64_t have = data.size();  // <= stat.size, checked below
+    const uint64_t left = stat.size - have;
+    // Ask for one byte more than the directory promises, to catch data that runs longer.
+    const uint64_t want = left >= kChunk ? kChunk : left + 1;
+    data.resize(have + want);
+    const zip_int64_t n = zip_fread(file.get(), data.data() + have, want);
+    if (n < 0) {
+      data.resize(have);
+      return EntryStatus(zip_file_get_error(file.get()), stat, data, where);
+    }
+    data.resize(have + static_cast<uint64_t>(n));
+    if (data.size() > stat.size) {
+      return absl::DataLossError(absl::StrCat(where, ": data is longer than the ", stat.size,
+                                              " bytes the central directory says"));
+    }
+    if (n == 0) break;
+  }
+  if (data.size() != stat.size) {
+    return absl::DataLossError(absl::StrCat(where, ": inflated to ", data.size(),
+                                            " bytes, the central directory says ", stat.size));
+  }
+  return data;
+}
+
+// Every entry of the archive read from `zip_source` (`archive_size` bytes) parsed as .npy.
+absl::StatusOr<NpzArrays> ParseArchive(ZipSourcePtr zip_source, uint64_t archive_size,
+                                       absl::string_view source) {
+  ZipError error;
+  // ZIP_CHECKCONS compares every local header with its central-directory record
+  // (signature, name, method, sizes, offsets inside the file) when opening; the central
+  // directory's sizes win, so NumPy's zip64 placeholders and data descriptors are fine.
+  ZipArchivePtr archive(
+      zip_open_from_source(zip_source.get(), ZIP_RDONLY | ZIP_CHECKCONS, error.get()));
+  if (archive == nullptr) return ArchiveStatus(error.get(), source);  // source still ours
+  zip_source.release();  // the archive owns it now
+  const zip_int64_t count = zip_get_num_entries(archive.get(), 0);
+  NpzArrays arrays;
+  std::set<std::string> names;
+  for (zip_int64_t i = 0; i < count; ++i) {
+    const auto index = static_cast<zip_uint64_t>(i);
+    zip_stat_t stat;
+    zip_stat_init(&stat);
+    constexpr zip_uint64_t kNeeded =
+        ZIP_STAT_NAME | ZIP_STAT_SIZE | ZIP_STAT_COMP_SIZE | ZIP_STAT_COMP_METHOD | ZIP_STAT_CRC;
+    if (zip_stat_index(archive.get(), index, ZIP_FL_ENC_RAW, &stat) != 0 ||
+        (stat.valid & kNeeded) != kNeeded || stat.name == nullptr) {
+      return ArchiveStatus(zip_get_error(archive.get()),
+                           absl::StrCat(source, ": central directory entry ", i));
+    }
+    const std::string entry_name = stat.name;  // raw bytes, as stored
+    if (!entry_name.empty() && entry_name.back() == '/') continue;  // a directory
+    const std::string where = absl::StrCat(source, ": entry '", entry_name, "'");
+    if (!names.insert(entry_name).second) {
+      return absl::DataLossError(absl::StrCat(where, ": appears twice"));
+    }
+    // One entry's bytes at a time: model files are ~100 MB, do not hold two copies.
+    SMD_ASSIGN_OR_RETURN(std::string data,
+                         ReadEntry(archive.get(), index, stat, archive_size, where));
+    SMD_ASSIGN_OR_RETURN(NpyArray array, ParseNpy(data, where));
+    std::string name = entry_name;
+    if (absl::EndsWith(name, ".npy")) name.resize(name.size() - 4);
+    if (!arrays.emplace(name, std::move(array)).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(source, ": array '", name, "' appears twice"));
+    }
+  }
+  return arrays;
+}
+
 }  // namespace
 
 size_t NpyItemSize(NpyDtype dtype) {
@@ -474,37 +694,108 @@ std::string FormatNpy(const NpyArray& array) {
 }
 
 absl::StatusOr<NpzArrays> ParseNpz(absl::string_view bytes, absl::string_view source) {
-  SMD_ASSIGN_OR_RETURN(std::vector<internal::ZipEntry> entries,
-                       internal::ParseZip(bytes, source));
-  NpzArrays arrays;
-  for (internal::ZipEntry& entry : entries) {
-    std::string name = entry.name;
-    if (absl::EndsWith(name, ".npy")) name.resize(name.size() - 4);
-    SMD_ASSIGN_OR_RETURN(NpyArray array,
-                         ParseNpy(entry.data, absl::StrCat(source, ": entry '", entry.name, "'")));
-    if (!arrays.emplace(name, std::move(array)).second) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(source, ": array '", name, "' appears twice"));
-    }
-    entry.data.clear();
-    entry.data.shrink_to_fit();  // model files are ~100 MB: do not hold two copies
-  }
-  return arrays;
+  if (bytes.size() < kEmptyZip.size()) return TooShortForZip(bytes.size(), source);
+  ZipError error;
+  // Borrows `bytes` (freep = 0): the archive is discarded before this function returns.
+  ZipSourcePtr zip_source(zip_source_buffer_create(bytes.data(), bytes.size(), /*freep=*/0,
+                                                   error.get()));
+  if (zip_source == nullptr) return ArchiveStatus(error.get(), source);
+  return ParseArchive(std::move(zip_source), bytes.size(), source);
 }
 
 absl::StatusOr<NpzArrays> ReadNpz(const std::string& path) {
-  SMD_ASSIGN_OR_RETURN(std::string bytes, ReadFileToString(path));
-  return ParseNpz(bytes, path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    // Missing, a directory, a pipe or a device: ReadFileToString says which, or reads the
+    // bytes (libzip needs a file it can seek in).
+    SMD_ASSIGN_OR_RETURN(std::string bytes, ReadFileToString(path));
+    return ParseNpz(bytes, path);
+  }
+  const uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return absl::InternalError(absl::StrCat(path, ": cannot stat: ", ec.message()));
+  if (size < kEmptyZip.size()) return TooShortForZip(size, path);
+  // libzip reads the file itself: a 100 MB model is never held whole in memory, only
+  // the entry being parsed.
+  ZipError error;
+  ZipSourcePtr zip_source(zip_source_file_create(path.c_str(), /*start=*/0, /*len=*/-1,
+                                                 error.get()));
+  if (zip_source == nullptr) return ArchiveStatus(error.get(), path);
+  return ParseArchive(std::move(zip_source), size, path);
 }
 
 absl::StatusOr<std::string> FormatNpz(const NpzArrays& arrays, bool compress) {
-  std::vector<internal::ZipEntry> entries;
-  entries.reserve(arrays.size());
+  // libzip removes an archive that would have no entries instead of writing one, so the
+  // empty archive (the end record alone, as numpy.savez() writes it) is returned as is.
+  if (arrays.empty()) return std::string(kEmptyZip);
   for (const auto& [name, array] : arrays) {
     if (name.empty()) return absl::InvalidArgumentError("npz: an array has an empty name");
-    entries.push_back({absl::StrCat(name, ".npy"), FormatNpy(array)});
+    // Entry names are C strings for libzip and at most 65,535 bytes in a zip header.
+    if (name.find('\0') != std::string::npos || name.size() + 4 > 0xffff) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "npz: array name '", absl::CHexEscape(name.substr(0, 64)),
+          "' must have no NUL byte and at most 65,531 bytes"));
+    }
   }
-  return internal::FormatZip(entries, compress);
+  ZipError error;
+  ZipSourcePtr output(zip_source_buffer_create(nullptr, 0, /*freep=*/0, error.get()));
+  if (output == nullptr) return ArchiveStatus(error.get(), "npz", absl::StatusCode::kInternal);
+  ZipArchivePtr archive(zip_open_from_source(output.get(), ZIP_TRUNCATE, error.get()));
+  if (archive == nullptr) return ArchiveStatus(error.get(), "npz", absl::StatusCode::kInternal);
+  // The archive holds one reference to `output` now; ours keeps the bytes after zip_close.
+  zip_source_keep(output.get());
+
+  // libzip reads the entries' bytes at zip_close: they live here until then (sized once,
+  // so no string moves under libzip's pointers).
+  std::vector<std::string> npy(arrays.size());
+  size_t i = 0;
+  for (const auto& [name, array] : arrays) {
+    npy[i] = FormatNpy(array);
+    const std::string entry = absl::StrCat(name, ".npy");
+    const std::string where = absl::StrCat("npz: entry '", entry, "'");
+    zip_source_t* data = zip_source_buffer(archive.get(), npy[i].data(), npy[i].size(), 0);
+    if (data == nullptr) {
+      return ArchiveStatus(zip_get_error(archive.get()), where, absl::StatusCode::kInternal);
+    }
+    const zip_int64_t index = zip_file_add(archive.get(), entry.c_str(), data, ZIP_FL_ENC_GUESS);
+    if (index < 0) {
+      zip_source_free(data);  // not taken over on failure
+      return ArchiveStatus(zip_get_error(archive.get()), where, absl::StatusCode::kInternal);
+    }
+    const auto u = static_cast<zip_uint64_t>(index);
+    // Level 6 is zlib's default, as numpy.savez_compressed (Python's zipfile) uses.
+    if (zip_set_file_compression(archive.get(), u, compress ? ZIP_CM_DEFLATE : ZIP_CM_STORE,
+                                 compress ? 6 : 0) != 0 ||
+        zip_file_set_mtime(archive.get(), u, DosEpoch(), 0) != 0 ||
+        zip_file_set_external_attributes(archive.get(), u, 0, ZIP_OPSYS_UNIX,
+                                         kUnixFileMode << 16) != 0) {
+      return ArchiveStatus(zip_get_error(archive.get()), where, absl::StatusCode::kInternal);
+    }
+    ++i;
+  }
+  if (zip_close(archive.get()) != 0) {
+    return ArchiveStatus(zip_get_error(archive.get()), "npz", absl::StatusCode::kInternal);
+  }
+  archive.release();  // zip_close freed it
+
+  zip_stat_t stat;
+  zip_stat_init(&stat);
+  if (zip_source_stat(output.get(), &stat) != 0 || (stat.valid & ZIP_STAT_SIZE) == 0 ||
+      zip_source_open(output.get()) != 0) {
+    return ArchiveStatus(zip_source_error(output.get()), "npz", absl::StatusCode::kInternal);
+  }
+  std::string bytes(stat.size, '\0');
+  uint64_t have = 0;
+  while (have < bytes.size()) {
+    const zip_int64_t n = zip_source_read(output.get(), bytes.data() + have, bytes.size() - have);
+    if (n <= 0) break;
+    have += static_cast<uint64_t>(n);
+  }
+  zip_source_close(output.get());
+  if (have != bytes.size()) {
+    return absl::InternalError(absl::StrCat("npz: read ", have, " of the archive's ",
+                                            bytes.size(), " bytes back from libzip"));
+  }
+  return bytes;
 }
 
 absl::Status WriteNpz(const std::string& path, const NpzArrays& arrays, bool compress) {

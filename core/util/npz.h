@@ -105,16 +105,23 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes, absl::string_view sou
 std::string FormatNpy(const NpyArray& array);
 
 // Parses .npz bytes: every zip entry (stored or deflated, CRC-32 checked) is parsed as
-// .npy and keyed by its name without a ".npy" suffix. Errors name `source` and the entry;
-// DATA_LOSS for a bad zip signature, truncation or a CRC mismatch.
+// .npy and keyed by its name without a ".npy" suffix. The ZIP container is read by libzip,
+// zip64 records and data descriptors (NumPy writes both) included, with every local header
+// checked against the central directory. Errors name `source` and the entry: DATA_LOSS for
+// a bad zip signature, truncation, inconsistent headers, corrupt deflate data, a size or
+// CRC-32 mismatch, or an entry name appearing twice; UNIMPLEMENTED for encrypted entries,
+// compression methods other than stored and deflated, and multi-disk archives.
 absl::StatusOr<NpzArrays> ParseNpz(absl::string_view bytes, absl::string_view source);
 
-// Reads and parses `path`; NOT_FOUND if it does not exist.
+// Reads and parses `path` as ParseNpz does, reading entries from the file one at a time
+// (the file is not held in memory whole); NOT_FOUND if it does not exist.
 absl::StatusOr<NpzArrays> ReadNpz(const std::string& path);
 
-// The .npz bytes of `arrays` (entries "<name>.npy" in name order), deflated if `compress`
-// (like numpy.savez_compressed) or stored (numpy.savez). INVALID_ARGUMENT for an empty
-// name or an archive over 4 GiB (zip64 is not written).
+// The .npz bytes of `arrays` (entries "<name>.npy" in name order), deflated at zlib level
+// 6 if `compress` (like numpy.savez_compressed) or stored (numpy.savez), written by libzip
+// with a fixed timestamp (1980-01-01 00:00) so that equal arrays give equal bytes; zip64
+// records where sizes need them (over 4 GiB, more than 65,535 entries). INVALID_ARGUMENT
+// for an empty name, a name with a NUL byte or over 65,531 bytes; INTERNAL if libzip fails.
 // REQUIRES: every array satisfies FormatNpy's precondition.
 absl::StatusOr<std::string> FormatNpz(const NpzArrays& arrays, bool compress);
 

@@ -3,8 +3,10 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -118,6 +120,49 @@ const char kPythonDeflatedNpz[] =
     "\x66\x00\x00\x00\x0e\x01\x00\x00\x00\x00";
 
 std::string PythonDeflatedNpz() { return std::string(kPythonDeflatedNpz, sizeof kPythonDeflatedNpz - 1); }
+
+// Written during development by Python's zipfile as numpy.savez (stored) and
+// numpy.savez_compressed (deflated) write to a pipe, which cannot seek: every entry has
+// general-purpose flag bit 3, zeros in the local header and its sizes in a data descriptor
+// after the data, and zip64 extra fields (force_zip64). a = float32 [1.5, -2, 4] shape
+// (3,), n = int64 scalar -7.
+const char kPythonStreamedStoredNpz[] =
+    "\x50\x4b\x03\x04\x2d\x00\x08\x00\x00\x00\x00\x00\x21\x00\x00\x00\x00\x00\xff\xff\xff\xff\xff\xff\xff\xff\x05\x00\x14\x00\x61\x2e"
+    "\x6e\x70\x79\x01\x00\x10\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x93\x4e\x55\x4d\x50\x59\x01\x00\x76"
+    "\x00\x7b\x27\x64\x65\x73\x63\x72\x27\x3a\x20\x27\x3c\x66\x34\x27\x2c\x20\x27\x66\x6f\x72\x74\x72\x61\x6e\x5f\x6f\x72\x64\x65\x72"
+    "\x27\x3a\x20\x46\x61\x6c\x73\x65\x2c\x20\x27\x73\x68\x61\x70\x65\x27\x3a\x20\x28\x33\x2c\x29\x2c\x20\x7d\x20\x20\x20\x20\x20\x20"
+    "\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20"
+    "\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x0a\x00\x00\xc0\x3f\x00\x00\x00\xc0\x00"
+    "\x00\x80\x40\x50\x4b\x07\x08\x0b\xc6\xe6\x35\x8c\x00\x00\x00\x00\x00\x00\x00\x8c\x00\x00\x00\x00\x00\x00\x00\x50\x4b\x03\x04\x2d"
+    "\x00\x08\x00\x00\x00\x00\x00\x21\x00\x00\x00\x00\x00\xff\xff\xff\xff\xff\xff\xff\xff\x05\x00\x14\x00\x6e\x2e\x6e\x70\x79\x01\x00"
+    "\x10\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x93\x4e\x55\x4d\x50\x59\x01\x00\x76\x00\x7b\x27\x64\x65"
+    "\x73\x63\x72\x27\x3a\x20\x27\x3c\x69\x38\x27\x2c\x20\x27\x66\x6f\x72\x74\x72\x61\x6e\x5f\x6f\x72\x64\x65\x72\x27\x3a\x20\x46\x61"
+    "\x6c\x73\x65\x2c\x20\x27\x73\x68\x61\x70\x65\x27\x3a\x20\x28\x29\x2c\x20\x7d\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20"
+    "\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20"
+    "\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x20\x0a\xf9\xff\xff\xff\xff\xff\xff\xff\x50\x4b\x07\x08\xc8\xb8"
+    "\x3c\xe4\x88\x00\x00\x00\x00\x00\x00\x00\x88\x00\x00\x00\x00\x00\x00\x00\x50\x4b\x01\x02\x2d\x03\x2d\x00\x08\x00\x00\x00\x00\x00"
+    "\x21\x00\x0b\xc6\xe6\x35\x8c\x00\x00\x00\x8c\x00\x00\x00\x05\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x80\x01\x00\x00\x00\x00"
+    "\x61\x2e\x6e\x70\x79\x50\x4b\x01\x02\x2d\x03\x2d\x00\x08\x00\x00\x00\x00\x00\x21\x00\xc8\xb8\x3c\xe4\x88\x00\x00\x00\x88\x00\x00"
+    "\x00\x05\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x80\x01\xdb\x00\x00\x00\x6e\x2e\x6e\x70\x79\x50\x4b\x05\x06\x00\x00\x00\x00"
+    "\x02\x00\x02\x00\x66\x00\x00\x00\xb2\x01\x00\x00\x00\x00";
+const char kPythonStreamedDeflatedNpz[] =
+    "\x50\x4b\x03\x04\x2d\x00\x08\x00\x08\x00\x00\x00\x21\x00\x00\x00\x00\x00\xff\xff\xff\xff\xff\xff\xff\xff\x05\x00\x14\x00\x61\x2e"
+    "\x6e\x70\x79\x01\x00\x10\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x9b\xec\x17\xea\x1b\x10\xc9\xc8\x50"
+    "\xc6\x50\xad\x9e\x92\x5a\x9c\x5c\xa4\x6e\xa5\xa0\x6e\x93\x66\xa2\xae\xa3\xa0\x9e\x96\x5f\x54\x52\x94\x98\x17\x9f\x5f\x94\x92\x0a"
+    "\x12\x77\x4b\xcc\x29\x4e\x05\x8a\x17\x67\x24\x16\xa4\x02\xf9\x1a\xc6\x3a\x9a\x3a\x0a\xb5\x0a\x14\x00\x2e\x06\x86\x03\xf6\x0c\x40"
+    "\x82\x81\xa1\xc1\x01\x00\x50\x4b\x07\x08\x0b\xc6\xe6\x35\x4f\x00\x00\x00\x00\x00\x00\x00\x8c\x00\x00\x00\x00\x00\x00\x00\x50\x4b"
+    "\x03\x04\x2d\x00\x08\x00\x08\x00\x00\x00\x21\x00\x00\x00\x00\x00\xff\xff\xff\xff\xff\xff\xff\xff\x05\x00\x14\x00\x6e\x2e\x6e\x70"
+    "\x79\x01\x00\x10\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x9b\xec\x17\xea\x1b\x10\xc9\xc8\x50\xc6\x50"
+    "\xad\x9e\x92\x5a\x9c\x5c\xa4\x6e\xa5\xa0\x6e\x93\x69\xa1\xae\xa3\xa0\x9e\x96\x5f\x54\x52\x94\x98\x17\x9f\x5f\x94\x92\x0a\x12\x77"
+    "\x4b\xcc\x29\x4e\x05\x8a\x17\x67\x24\x16\xa4\x02\xf9\x1a\x9a\x3a\x0a\xb5\x0a\x14\x01\xae\x9f\xff\x21\x00\x00\x50\x4b\x07\x08\xc8"
+    "\xb8\x3c\xe4\x46\x00\x00\x00\x00\x00\x00\x00\x88\x00\x00\x00\x00\x00\x00\x00\x50\x4b\x01\x02\x2d\x03\x2d\x00\x08\x00\x08\x00\x00"
+    "\x00\x21\x00\x0b\xc6\xe6\x35\x4f\x00\x00\x00\x8c\x00\x00\x00\x05\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x80\x01\x00\x00\x00"
+    "\x00\x61\x2e\x6e\x70\x79\x50\x4b\x01\x02\x2d\x03\x2d\x00\x08\x00\x08\x00\x00\x00\x21\x00\xc8\xb8\x3c\xe4\x46\x00\x00\x00\x88\x00"
+    "\x00\x00\x05\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x80\x01\x9e\x00\x00\x00\x6e\x2e\x6e\x70\x79\x50\x4b\x05\x06\x00\x00\x00"
+    "\x00\x02\x00\x02\x00\x66\x00\x00\x00\x33\x01\x00\x00\x00\x00";
+
+template <size_t N>
+std::string Literal(const char (&bytes)[N]) { return std::string(bytes, N - 1); }
 
 // ---- .npy ------------------------------------------------------------------------------
 
@@ -300,6 +345,25 @@ TEST(ParseNpz, ReadsDeflatedEntriesAsNumPyWritesThem) {
   EXPECT_THAT(arrays->at("b").ToInt64(), ElementsAre(1, -2, 3, int64_t{1} << 40));
 }
 
+TEST(ParseNpz, ReadsEntriesWithDataDescriptorsAsNumPyWritesThemToAPipe) {
+  for (const std::string& npz :
+       {Literal(kPythonStreamedStoredNpz), Literal(kPythonStreamedDeflatedNpz)}) {
+    absl::StatusOr<NpzArrays> arrays = ParseNpz(npz, "pipe.npz");
+    ASSERT_TRUE(arrays.ok()) << arrays.status();
+    ASSERT_EQ(arrays->size(), 2u);
+    EXPECT_THAT(arrays->at("a").ToFloat(), ElementsAre(1.5f, -2.0f, 4.0f));
+    EXPECT_TRUE(arrays->at("n").shape.empty());
+    EXPECT_THAT(arrays->at("n").ToInt64(), ElementsAre(-7));
+  }
+  // The CRC-32 of a data-descriptor entry is checked too.
+  std::string flipped = Literal(kPythonStreamedStoredNpz);
+  flipped[flipped.find("\x93NUMPY") + 64] ^= 0x01;  // the first data byte of a.npy
+  absl::Status crc = ParseNpz(flipped, "pipe.npz").status();
+  EXPECT_EQ(crc.code(), absl::StatusCode::kDataLoss) << crc;
+  EXPECT_THAT(crc.message(), HasSubstr("'a.npy'"));
+  EXPECT_THAT(crc.message(), HasSubstr("CRC-32"));
+}
+
 TEST(ParseNpz, RejectsCorruptArchives) {
   const std::string zip = StoredZipFixture(
       {{"v.npy", NpyFixture("<f4", false, "(2,)", Bytes<float>({1, 2}))}});
@@ -333,6 +397,42 @@ TEST(ParseNpz, RejectsCorruptArchives) {
   EXPECT_THAT(magic.message(), HasSubstr("signature"));
   EXPECT_EQ(ParseNpz("not a zip file at all, just text", "text.npz").status().code(),
             absl::StatusCode::kDataLoss);
+
+  // A local header that does not match its central-directory record (here its name).
+  std::string renamed = zip;
+  renamed[30] = 'w';  // the local header's "v.npy"
+  absl::Status mismatch = ParseNpz(renamed, "local.npz").status();
+  EXPECT_EQ(mismatch.code(), absl::StatusCode::kDataLoss) << mismatch;
+  EXPECT_THAT(mismatch.message(), HasSubstr("local.npz"));
+
+  // A central directory that promises more data than the file holds allocates nothing
+  // absurd and fails.
+  std::string huge = zip;
+  const size_t central = zip.find("PK\x01\x02");
+  for (size_t field : {size_t{20}, size_t{24}}) {  // compressed and uncompressed size
+    const uint32_t big = 0xfffffff0u;
+    std::memcpy(&huge[central + field], &big, 4);
+  }
+  EXPECT_EQ(ParseNpz(huge, "huge.npz").status().code(), absl::StatusCode::kDataLoss);
+
+  // The same entry name twice.
+  const std::string entry = NpyFixture("<f4", false, "(1,)", Bytes<float>({1}));
+  absl::Status twice = ParseNpz(StoredZipFixture({{"v.npy", entry}, {"v.npy", entry}}), "twice.npz").status();
+  EXPECT_EQ(twice.code(), absl::StatusCode::kDataLoss) << twice;
+  EXPECT_THAT(twice.message(), HasSubstr("appears twice"));
+  // Two entries that are the same array.
+  absl::Status same = ParseNpz(StoredZipFixture({{"v.npy", entry}, {"v", entry}}), "same.npz").status();
+  EXPECT_EQ(same.code(), absl::StatusCode::kInvalidArgument) << same;
+  EXPECT_THAT(same.message(), HasSubstr("array 'v' appears twice"));
+
+  // Compression methods other than stored and deflated (12: bzip2) are refused by name.
+  std::string bzip2 = zip;
+  bzip2[8] = 12;             // local header method
+  bzip2[central + 10] = 12;  // central directory method
+  absl::Status method = ParseNpz(bzip2, "bz.npz").status();
+  EXPECT_EQ(method.code(), absl::StatusCode::kUnimplemented) << method;
+  EXPECT_THAT(method.message(), HasSubstr("'v.npy'"));
+  EXPECT_THAT(method.message(), HasSubstr("compression method 12"));
 
   // A valid zip whose entry is not .npy names the entry.
   absl::Status inner = ParseNpz(StoredZipFixture({{"x.npy", "hello"}}), "in.npz").status();
@@ -371,6 +471,64 @@ TEST(WriteNpz, RoundTripsEveryDtypeStoredAndDeflated) {
     EXPECT_EQ(*again, *ReadFileToString(path));
   }
   EXPECT_LT(std::filesystem::file_size(dir + "/c.npz"), std::filesystem::file_size(dir + "/s.npz"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(WriteNpz, EmptyAndManyEntryArchivesRoundTrip) {
+  absl::StatusOr<std::string> empty = FormatNpz({}, /*compress=*/true);
+  ASSERT_TRUE(empty.ok()) << empty.status();
+  EXPECT_EQ(empty->size(), 22u);  // the end-of-central-directory record alone
+  absl::StatusOr<NpzArrays> none = ParseNpz(*empty, "empty.npz");
+  ASSERT_TRUE(none.ok()) << none.status();
+  EXPECT_TRUE(none->empty());
+
+  // More than 65,535 entries need zip64 end records, which are written and read.
+  NpzArrays many;
+  for (int i = 0; i < 65537; ++i) {
+    many[std::to_string(i)] = MakeNpyArray<int32_t>({1}, std::vector<int32_t>{i});
+  }
+  absl::StatusOr<std::string> bytes = FormatNpz(many, /*compress=*/false);
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  EXPECT_NE(bytes->find("PK\x06\x06"), std::string::npos);  // zip64 end of central directory
+  absl::StatusOr<NpzArrays> back = ParseNpz(*bytes, "many.npz");
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->size(), many.size());
+  EXPECT_THAT(back->at("65536").ToInt64(), ElementsAre(65536));
+
+  EXPECT_EQ(FormatNpz({{"", MakeNpyArray<float>({1}, std::vector<float>{1})}}, false).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(FormatNpz({{std::string("a\0b", 3), MakeNpyArray<float>({1}, std::vector<float>{1})}}, false)
+                .status()
+                .code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+// numpy.load reads .npz files with Python's zipfile: it must read what smd writes, CRCs
+// included.
+TEST(WriteNpz, PythonsZipfileReadsIt) {
+  if (std::system("python3 -c 'import zipfile' > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "python3 is not installed";
+  }
+  NpzArrays arrays;
+  arrays["v_template"] = MakeNpyArray<double>({2, 3}, std::vector<double>{1, 2, 3, 4, 5, 6});
+  arrays["f"] = MakeNpyArray<int32_t>({1, 3}, std::vector<int32_t>{0, 1, 2});
+  const std::string dir = ::testing::TempDir() + "/npz_python_" + std::to_string(getpid());
+  for (bool compress : {false, true}) {
+    const std::string path = dir + (compress ? "/c.npz" : "/s.npz");
+    ASSERT_TRUE(WriteNpz(path, arrays, compress).ok());
+    const std::string script =
+        "import sys, zipfile\n"
+        "z = zipfile.ZipFile(sys.argv[1])\n"
+        "assert z.testzip() is None\n"
+        "assert z.namelist() == ['f.npy', 'v_template.npy'], z.namelist()\n"
+        "want = zipfile.ZIP_DEFLATED if sys.argv[2] == '1' else zipfile.ZIP_STORED\n"
+        "assert all(i.compress_type == want for i in z.infolist())\n"
+        "assert z.read('f.npy').startswith(b'\\x93NUMPY')\n";
+    const std::string script_path = dir + "/check.py";
+    std::ofstream(script_path) << script;
+    EXPECT_EQ(std::system(("python3 " + script_path + " " + path + " " + (compress ? "1" : "0")).c_str()), 0)
+        << path;
+  }
   std::filesystem::remove_all(dir);
 }
 
