@@ -5,13 +5,10 @@
 #   cmake --build build-fuzz && build-fuzz/fuzz/obj_fuzzer fuzz/corpus/obj
 #
 # The parser sources are compiled here with AddressSanitizer, UndefinedBehaviorSanitizer
-# and libFuzzer's coverage instrumentation; the fuzzers of torch-free parsers link nothing
-# else of smd, so all of their code is instrumented. The model-bundle and request fuzzers
-# need the networks (Stae, encoders, body, sampler): instead of compiling ~100 LibTorch
-# translation units a second time with clang, they link the instrumented loader and
-# validator compiled here against the gcc build's libsmd_core.a (SMD_FUZZ_CORE_LIBRARY,
-# default build/core/libsmd_core.a), whose objects for the same sources are then never
-# pulled in. Both compilers use libstdc++, so the two link together.
+# and libFuzzer's coverage instrumentation, and the fuzzers of torch-free parsers link
+# nothing else of smd, so all of their code is instrumented. The model-bundle and request
+# fuzzers (model_fuzzers.cmake) add the model code they call, compiled the same way; only
+# that subset of core, not all of it, is compiled a second time.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SMD_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
@@ -94,3 +91,4 @@ target_compile_options(make_seeds PRIVATE ${SMD_FUZZ_SANITIZE})
 target_link_options(make_seeds PRIVATE ${SMD_FUZZ_SANITIZE})
 target_link_libraries(make_seeds PRIVATE smd_fuzz_parsers)
 
+include(model_fuzzers.cmake)

@@ -6,8 +6,8 @@
 #   scripts/fuzz.sh                          # every target, 30 s each
 #   SMD_FUZZ_SECONDS=300 scripts/fuzz.sh obj bvh   # some targets, longer
 #
-# Environment: SMD_FUZZ_BUILD_DIR (build-fuzz), SMD_FUZZ_SECONDS (30), SMD_BUILD_DIR (the gcc
-# build whose core/libsmd_core.a the model-bundle and request fuzzers link; build), SMD_JOBS.
+# Environment: SMD_FUZZ_BUILD_DIR (build-fuzz), SMD_FUZZ_SECONDS (30), SMD_FUZZ_PARALLEL
+# (targets at a time; nproc), SMD_JOBS (compile jobs; nproc), SMD_SHARED_DATA.
 # Each target starts from fuzz/corpus/<target>/ (committed seeds), the seeds make_seeds
 # writes, the inputs earlier runs kept in $SMD_FUZZ_BUILD_DIR/corpus/<target>/ and, where
 # present, files from ../shared/data; findings are written to
@@ -17,9 +17,6 @@ cd "$(dirname "$0")/.."
 root="$PWD"
 fuzz_dir="${SMD_FUZZ_BUILD_DIR:-build-fuzz}"
 seconds="${SMD_FUZZ_SECONDS:-30}"
-main_build="${SMD_BUILD_DIR:-build}"
-core_lib="$root/$main_build/core/libsmd_core.a"
-case "$main_build" in /*) core_lib="$main_build/core/libsmd_core.a" ;; esac
 shared="${SMD_SHARED_DATA:-$root/../shared/data}"
 
 if ! command -v clang++ >/dev/null 2>&1; then
@@ -27,7 +24,7 @@ if ! command -v clang++ >/dev/null 2>&1; then
   exit 1
 fi
 cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DSMD_FUZZ=ON \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSMD_FUZZ_CORE_LIBRARY="$core_lib" >/dev/null
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$fuzz_dir" -j "${SMD_JOBS:-$(nproc)}"
 
 bin="$fuzz_dir/fuzz"
@@ -38,6 +35,7 @@ fi
 seeds="$fuzz_dir/seeds"
 rm -rf "$seeds"
 "$bin/make_seeds" "$seeds"
+"$bin/make_model_seeds" "$seeds"
 mkdir -p "$fuzz_dir/findings" "$fuzz_dir/logs"
 
 # Inputs from the shared data beside the checkout, when it is there: the hierarchies of two
@@ -55,11 +53,11 @@ if [ -d "$shared/cmu-mocap" ]; then
   done
 fi
 
-# libFuzzer's own leak check stays on. ASAN_OPTIONS: abort (not exit) on reports so that
-# every report is a finding the run keeps; the model fuzzers load LibTorch, whose
-# uninstrumented library pairs its own allocations, so alloc/dealloc mismatch stays on too.
+# Every sanitizer report aborts, so it is a finding the run keeps. The leak check stays on;
+# fuzz/lsan.supp suppresses only a leak inside LibTorch's own archive reader (see there).
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}"
 
 # One target: fuzz for $seconds from every corpus directory it has; writes its log and a
 # one-line result.

@@ -34,5 +34,5 @@ ctest --output-on-failure --no-tests=error -j "${SMD_JOBS:-$(nproc)}" --timeout 
 # build-fuzz and every target for 30 s (scripts/fuzz.sh); any finding fails the command.
 if [ "${CI:-}" = "true" ] || [ "${SMD_FUZZ_TESTS:-0}" = "1" ]; then
   cd - >/dev/null
-  SMD_BUILD_DIR="$build_dir" scripts/fuzz.sh
+  scripts/fuzz.sh
 fi

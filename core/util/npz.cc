@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <set>
+#include <type_traits>
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
@@ -234,6 +236,19 @@ std::string FortranToC(const std::string& data, const std::vector<int64_t>& shap
   return out;
 }
 
+// static_cast, except that a floating value outside an integer type's range (where
+// static_cast is undefined) saturates at its limits and NaN becomes 0.
+template <typename Out, typename In>
+Out ConvertValue(In v) {
+  if constexpr (std::is_integral_v<Out> && std::is_floating_point_v<In>) {
+    if (std::isnan(v)) return 0;
+    // 2^63 as a double: the first value past int64's maximum.
+    if (v >= static_cast<In>(std::numeric_limits<Out>::max())) return std::numeric_limits<Out>::max();
+    if (v <= static_cast<In>(std::numeric_limits<Out>::min())) return std::numeric_limits<Out>::min();
+  }
+  return static_cast<Out>(v);
+}
+
 template <typename Out>
 std::vector<Out> Convert(const NpyArray& a) {
   const int64_t n = a.num_elements();
@@ -243,7 +258,7 @@ std::vector<Out> Convert(const NpyArray& a) {
     for (int64_t i = 0; i < n; ++i) {
       In v;
       std::memcpy(&v, a.data.data() + i * sizeof(In), sizeof(In));
-      out[i] = static_cast<Out>(v);
+      out[i] = ConvertValue<Out>(v);
     }
   };
   switch (a.dtype) {

@@ -52,7 +52,8 @@ struct NpyArray {
   int64_t num_elements() const;
   int ndim() const { return static_cast<int>(shape.size()); }
 
-  // Every element converted with static_cast (bool as 0/1), in C order. Integers beyond
+  // Every element converted with static_cast (bool as 0/1; to ToInt64, floating values
+  // beyond int64's range saturate and NaN is 0), in C order. Integers beyond
   // 2^24 lose precision as float, as they would in NumPy.
   std::vector<float> ToFloat() const;
   std::vector<double> ToDouble() const;

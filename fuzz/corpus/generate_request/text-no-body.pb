@@ -1,0 +1,1 @@
+a person runs in a circle((j 

@@ -1,0 +1,85 @@
+// Fuzzes the model files' loaders (core/model/model_bundle.h: LoadModelBundle for
+// .smdmodel, LoadShapeModel for .smdshape; core/model/archive_file.h underneath) with
+// LibTorch's archive reader in between. Input byte 0: bit 0 set = the rest is the torch
+// archive payload, wrapped here in a correct header (magic, version, size) and CRC-32 so
+// that mutations reach LibTorch's reader and smd's consistency checks; clear = the rest is
+// the whole file, header and checksum included. Bit 1 picks the shape model. Loaders take
+// a path, so each input is written to a temporary file first.
+//
+// A bundle that loads must hold together: its template mesh passes CheckBundleTopology.
+//
+// The payload mode is off unless SMD_FUZZ_TORCH_PAYLOAD=1: it fuzzes LibTorch's archive
+// reader, which is not robust to crafted archives. Within seconds it finds a SEGV in
+// torch::jit::ScriptTypeParser::parseClassConstant (LibTorch 1.13) on a mutated type
+// declaration under archive/code/ (input: fuzz/known/), which smd cannot catch or fix;
+// the outer CRC-32 keeps accidental corruption away from it, so a bundle must come from a
+// trusted source (as any TorchScript archive must). Without the variable, payload inputs
+// are taken as whole files too, so the checks of the smd wrapper are what is fuzzed.
+#include <cstdlib>
+
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "core/model/model_bundle.h"
+#include "core/util/byte_io.h"
+#include "core/util/checksum.h"
+#include "fuzz/fuzz_util.h"
+
+namespace {
+
+const std::string& TempPath() {
+  static const std::string* path = [] {
+    const char* dir = std::getenv("TMPDIR");
+    return new std::string(std::string(dir != nullptr ? dir : "/tmp") + "/smd-model-fuzz-" +
+                           std::to_string(getpid()) + ".bin");
+  }();
+  return *path;
+}
+
+std::string Wrapped(absl::string_view magic, uint32_t version, absl::string_view payload) {
+  smd::ByteWriter w;
+  w.PutRaw(magic.data(), magic.size());
+  w.PutU32(version);
+  w.PutU64(payload.size());
+  w.PutRaw(payload.data(), payload.size());
+  w.PutU32(smd::Crc32(w.bytes().data(), w.size()));
+  return w.Release();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size == 0) return 0;
+  static const bool torch_payload = [] {
+    const char* v = std::getenv("SMD_FUZZ_TORCH_PAYLOAD");
+    return v != nullptr && std::string(v) == "1";
+  }();
+  const bool wrap = torch_payload && (data[0] & 1);
+  const bool shape = data[0] & 2;
+  const absl::string_view rest = smd::fuzz::AsText(data + 1, size - 1);
+  const std::string bytes =
+      !wrap ? std::string(rest)
+            : shape ? Wrapped(smd::kShapeModelMagic, smd::kShapeModelVersion, rest)
+                    : Wrapped(smd::kModelBundleMagic, smd::kModelBundleVersion, rest);
+  {
+    std::ofstream out(TempPath(), std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    SMD_FUZZ_CHECK(out.good(), "writing the temporary file");
+  }
+  if (shape) {
+    absl::StatusOr<smd::ShapeModel> model = smd::LoadShapeModel(TempPath(), c10::Device(c10::kCPU));
+    (void)model;
+  } else {
+    absl::StatusOr<smd::ModelBundle> bundle = smd::LoadModelBundle(TempPath(), c10::Device(c10::kCPU));
+    if (bundle.ok()) {
+      SMD_FUZZ_CHECK(smd::CheckBundleTopology(*bundle, bundle->body.TemplateMesh()).ok(),
+                     "a loaded bundle's own template matches its topology");
+    }
+  }
+  std::remove(TempPath().c_str());
+  return 0;
+}
