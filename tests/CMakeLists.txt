@@ -32,6 +32,8 @@ foreach(layer_dir ${SMD_TEST_LAYERS})
     DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "SMD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
+# The soak test's label "soak", set by a file CTest reads after the discovered tests.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/server/soak_labels.cmake)
 
 # The containers for real (scripts/container-test.sh): the image from the Dockerfile, the
 # server container, the Compose stack and its Prometheus. It runs with

@@ -138,6 +138,8 @@ class ServerProcess {
   }
 
   int port() const { return port_; }
+  // The server's process id while it runs (-1 before Start and after Terminate or Kill).
+  pid_t pid() const { return pid_; }
   const std::string& error() const { return error_; }
 
  private:
