@@ -105,7 +105,9 @@ absl::StatusOr<std::vector<SampleRecord>> DecodeShard(absl::string_view bytes,
   SMD_ASSIGN_OR_RETURN(uint32_t count, r.GetU32("record count"));
   const size_t row_values = (size_t{k} + 2) * 3;
   std::vector<SampleRecord> records;
-  records.reserve(std::min<uint32_t>(count, 1 << 16));
+  // A record takes at least 40 bytes (three empty strings, four u32/i32, the origin): a
+  // header's count cannot make this reserve more than the file could hold.
+  records.reserve(std::min<size_t>(count, r.remaining() / 40));
   for (uint32_t i = 0; i < count; ++i) {
     SampleRecord rec;
     SMD_ASSIGN_OR_RETURN(rec.sample_id, r.GetString("sample id"));
