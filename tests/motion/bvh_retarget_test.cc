@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -344,7 +345,8 @@ TEST(JointMapping, MalformedFilesAreRejected) {
 
 TEST(JointMapping, ShippedMappingsParse) {
   for (const char* name : {"cmu_daz_to_smpl.json", "cmu_asf_to_smpl.json",
-                           "cmu_daz_to_makehuman_cmu_mb.json", "cmu_asf_to_makehuman_cmu_mb.json"}) {
+                           "cmu_mb_to_smpl.json", "cmu_daz_to_makehuman_cmu_mb.json",
+                           "cmu_asf_to_makehuman_cmu_mb.json", "cmu_mb_to_makehuman_cmu_mb.json"}) {
     absl::StatusOr<JointMapping> m = ReadJointMapping(MappingPath(name));
     EXPECT_TRUE(m.ok()) << m.status();
   }
@@ -428,40 +430,45 @@ std::vector<int64_t> HeadVertices(const BodyModel& body, const std::string& head
   return vertices;
 }
 
-void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
-                       const std::string& asf_mapping, const std::string& head_joint,
-                       const std::string& bvh_dir, const std::string& tsv) {
+// The CMU mappings onto one target, in the order ChooseJointMapping tries them: the
+// Daz-style bvh/ clips, the ASF-style one (16_01) and the MotionBuilder-style bvh-mb/.
+struct CmuMappingFiles {
+  std::string daz, asf, mb;
+};
+
+void ImportAllCmuClips(const BodyModel& body, const CmuMappingFiles& files,
+                       const std::string& head_joint) {
   std::vector<JointMapping> mappings;
-  for (const std::string& name : {daz_mapping, asf_mapping}) {
+  for (const std::string& name : {files.daz, files.asf, files.mb}) {
     absl::StatusOr<JointMapping> m = ReadJointMapping(MappingPath(name));
     ASSERT_TRUE(m.ok()) << m.status();
     mappings.push_back(*m);
   }
-  absl::StatusOr<std::map<std::string, std::string>> descriptions = ReadDescriptionsTsv(tsv);
-  ASSERT_TRUE(descriptions.ok()) << descriptions.status();
+  absl::StatusOr<std::vector<testing::CmuClip>> clips =
+      testing::ListCmuClips(testing::SharedDataDirectory());
+  ASSERT_TRUE(clips.ok()) << clips.status();
+  ASSERT_GE(clips->size(), 153u);
   absl::StatusOr<BodyModelTensors> tensors = BodyModelTensors::Create(body, torch::kCPU);
   ASSERT_TRUE(tensors.ok()) << tensors.status();
   const std::vector<int64_t> head = HeadVertices(body, head_joint);
   ASSERT_FALSE(head.empty());
 
-  std::vector<std::string> paths;
-  for (const auto& entry : std::filesystem::directory_iterator(bvh_dir)) {
-    if (entry.path().extension() == ".bvh") paths.push_back(entry.path().string());
-  }
-  std::sort(paths.begin(), paths.end());
-  ASSERT_GE(paths.size(), 50u);
   const auto start = std::chrono::steady_clock::now();
   int frames = 0;
+  std::map<std::string, int> clips_per_mapping;
   float min_height = 1e9, max_height = 0, worst_ground = 0;
-  for (const std::string& path : paths) {
+  for (const testing::CmuClip& c : *clips) {
+    const std::string& path = c.path;
+    const std::string& stem = c.stem;
     absl::StatusOr<BvhMotion> bvh = ReadBvh(path);
     ASSERT_TRUE(bvh.ok()) << bvh.status();
     absl::StatusOr<const JointMapping*> mapping = ChooseJointMapping(mappings, *bvh, body);
     ASSERT_TRUE(mapping.ok()) << path << ": " << mapping.status();
+    ++clips_per_mapping[(*mapping)->name];
     RetargetOptions options;
     options.fps = 20;
-    // The Daz-style conversion prepends a T-pose frame; the ASF-style clip does not.
-    options.drop_first_frame = *mapping == &mappings[0];
+    // The conversions prepend a T-pose frame, except 16_01's (measured in the clip).
+    options.drop_first_frame = testing::FirstFrameIsAddedRestPose(*bvh);
     options.body_tensors = &*tensors;
     RetargetReport report;
     absl::StatusOr<MotionClip> clip = RetargetBvh(*bvh, body, **mapping, options, &report);
@@ -469,12 +476,11 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
     ASSERT_TRUE(ValidateMotionClip(*clip, body.num_joints()).ok()) << path;
     frames += clip->num_frames();
     const ClipCheck check = CheckClip(*tensors, *clip, head);
-    const std::string stem = std::filesystem::path(path).stem().string();
-    std::printf("[%s] %s height %.3f m, lowest vertex: median %+.4f p10 %+.4f min %+.4f m;"
+    std::printf("[%s] %s/%s height %.3f m, lowest vertex: median %+.4f p10 %+.4f min %+.4f m;"
                 " %d/%d contact frames, max ground step %.4f m\n",
-                body.id.c_str(), stem.c_str(), check.height, check.lowest_median,
-                check.lowest_p10, check.lowest_min, report.contact_frames, clip->num_frames(),
-                report.max_ground_step);
+                body.id.c_str(), c.folder.c_str(), stem.c_str(), check.height,
+                check.lowest_median, check.lowest_p10, check.lowest_min, report.contact_frames,
+                clip->num_frames(), report.max_ground_step);
     EXPECT_TRUE(check.finite) << path;
     // 09_10 ("run") is a damaged capture, not a retarget error: in the BVH itself (forward
     // kinematics of the source skeleton) the head is 0.86 m above the lowest foot at the
@@ -482,7 +488,7 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
     // hip, the hip's forward speed jumps between 4 and 8 m/s and the T-pose frame sits 1 m
     // below the motion. Its retarget faithfully measures 1.10 m (procedural) / 1.16 m
     // (MakeHuman), so only its height bound is relaxed.
-    const bool damaged = stem == "09_10";
+    const bool damaged = c.folder == "bvh" && stem == "09_10";
     // A clip spent in a deep stance is shorter by how far its hip drops, measured in the
     // BVH itself (testing::MedianStance): the bound is on the height with that drop, at
     // the target's hip height, added back. martial_10 (karate stances) keeps its hip at
@@ -499,14 +505,17 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
     // "stance" foot slides and its swing foot rises above the hip), so the ground checks
     // below do not apply to it.
     if (!damaged) {
-      // The feet touch the ground in most frames (issue 4: within 2 cm). 03_01 and 03_02
-      // are "walk on uneven terrain" (descriptions.tsv): the performer steps onto raised
-      // blocks, so their ground is not the plane y = 0 and the median says nothing.
-      const bool uneven_terrain = stem == "03_01" || stem == "03_02";
+      // The feet touch the ground in most frames (issue 4: within 2 cm), unless the
+      // performer spends most of the clip above the floor (testing::MedianHeightAboveFloor,
+      // from the BVH): on raised blocks ("walk on uneven terrain", 03_01-03_04) or on the
+      // playground's bars (subject 01: climb, hang, sit). There the ground is not the
+      // plane y = 0 and the median frame says nothing about it.
+      const double above_floor = testing::MedianHeightAboveFloor(*bvh);
       // The runs 09_01-09_09 spend about half their frames in flight; they reach
       // 0.4-1.6 cm (1.3-2.4 cm before contacts were found by horizontal speed).
-      if (!uneven_terrain) {
-        EXPECT_NEAR(check.lowest_median, 0.0f, 0.02f) << path;
+      if (above_floor < testing::kOffTheFloor) {
+        EXPECT_NEAR(check.lowest_median, 0.0f, 0.02f) << path << ": " << above_floor
+                                                      << " hip heights above the floor";
       }
       // The root's correction is smooth: landing feet are raised by leg IK, not by
       // lifting the body, and it changes by at most 1.4 cm between 20 fps frames on
@@ -521,10 +530,17 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("[%s] %zu clips, %d frames at 20 fps in %.2f s (incl. checks); height %.3f..%.3f m;"
               " worst |median lowest vertex| %.4f m\n",
-              body.id.c_str(), paths.size(), frames, seconds, min_height, max_height, worst_ground);
+              body.id.c_str(), clips->size(), frames, seconds, min_height, max_height, worst_ground);
+  // Every folder has its mapping: 89 Daz-style and 1 ASF-style clip in bvh/, 63
+  // MotionBuilder-style in bvh-mb/.
+  EXPECT_EQ(clips_per_mapping[mappings[0].name], 89);
+  EXPECT_EQ(clips_per_mapping[mappings[1].name], 1);
+  EXPECT_EQ(clips_per_mapping[mappings[2].name], 63);
   // Captions: ImportBvhFile attaches the TSV's description and action.
+  const std::map<std::string, std::string> descriptions = {{clips->front().stem,
+                                                            clips->front().description}};
   absl::StatusOr<MotionClip> one =
-      ImportBvhFile(paths[0], body, mappings[0], RetargetOptions{}, &*descriptions);
+      ImportBvhFile(clips->front().path, body, mappings[0], RetargetOptions{}, &descriptions);
   ASSERT_TRUE(one.ok()) << one.status();
   EXPECT_EQ(one->captions.size(), 1u);
   EXPECT_NE(one->action, "");
@@ -532,14 +548,16 @@ void ImportAllCmuClips(const BodyModel& body, const std::string& daz_mapping,
 
 TEST(BvhRetargetCmu, EveryClipImportsOntoTheProceduralBody) {
   SMD_SHARED_FILE_OR_SKIP(tsv, "cmu-mocap/descriptions.tsv");
+  SMD_SHARED_FILE_OR_SKIP(tsv_mb, "cmu-mocap/bvh-mb/descriptions.tsv");
   absl::StatusOr<BodyModel> body = BuildProceduralBody();
   ASSERT_TRUE(body.ok()) << body.status();
-  ImportAllCmuClips(*body, "cmu_daz_to_smpl.json", "cmu_asf_to_smpl.json", "head",
-                    testing::SharedDataDirectory() + "/cmu-mocap/bvh", tsv);
+  ImportAllCmuClips(*body, {"cmu_daz_to_smpl.json", "cmu_asf_to_smpl.json", "cmu_mb_to_smpl.json"},
+                    "head");
 }
 
 TEST(BvhRetargetCmu, EveryClipImportsOntoTheMakeHumanBody) {
   SMD_SHARED_FILE_OR_SKIP(tsv, "cmu-mocap/descriptions.tsv");
+  SMD_SHARED_FILE_OR_SKIP(tsv_mb, "cmu-mocap/bvh-mb/descriptions.tsv");
   SMD_SHARED_FILE_OR_SKIP(rig, "makehuman/rigs/standard/rig.cmu_mb.json");
   MakeHumanImportOptions options;
   options.asset_dir = testing::SharedDataDirectory() + "/makehuman";
@@ -547,8 +565,10 @@ TEST(BvhRetargetCmu, EveryClipImportsOntoTheMakeHumanBody) {
   options.num_components = 4;
   absl::StatusOr<BodyModel> body = ImportMakeHuman(options);
   ASSERT_TRUE(body.ok()) << body.status();
-  ImportAllCmuClips(*body, "cmu_daz_to_makehuman_cmu_mb.json", "cmu_asf_to_makehuman_cmu_mb.json",
-                    "Head", testing::SharedDataDirectory() + "/cmu-mocap/bvh", tsv);
+  ImportAllCmuClips(*body,
+                    {"cmu_daz_to_makehuman_cmu_mb.json", "cmu_asf_to_makehuman_cmu_mb.json",
+                     "cmu_mb_to_makehuman_cmu_mb.json"},
+                    "Head");
 }
 
 TEST(BvhRetargetCmu, FirstFrameOfACmuClipIsNearlyZero) {

@@ -116,6 +116,37 @@ inline double MedianStance(const BvhMotion& bvh) {
   return ratios[ratios.size() / 2];
 }
 
+// How far above its floor the performer's lowest point is at the clip's median frame, in
+// rest hip heights: per frame (after frame 0) the lowest joint's height (End Sites
+// included), less the clip's floor, the 5th percentile of those heights (the lowest
+// frames, not the minimum: one bad marker frame must not set the floor). About 0-0.09 on
+// the ground (walks, runs, dances, dribbling); 0.14-0.22 for "walk on uneven terrain",
+// whose performer steps onto raised blocks; up to 0.75 where subject 01 climbs, hangs
+// and sits on a playground structure.
+inline double MedianHeightAboveFloor(const BvhMotion& bvh) {
+  BvhMotion rest = bvh;
+  rest.values = Eigen::MatrixXd::Zero(1, bvh.values.cols());
+  const std::vector<Eigen::Vector3d> at_rest = BvhGlobalPositions(rest, 0);
+  double rest_lowest = at_rest[0].y();
+  for (const Eigen::Vector3d& q : at_rest) rest_lowest = std::min(rest_lowest, q.y());
+  const double hip = std::max(1e-9, at_rest[0].y() - rest_lowest);
+  std::vector<double> lowest;
+  for (int f = std::min(1, bvh.num_frames() - 1); f < bvh.num_frames(); ++f) {
+    double y = 1e300;
+    for (const Eigen::Vector3d& q : BvhGlobalPositions(bvh, f)) y = std::min(y, q.y());
+    lowest.push_back(y);
+  }
+  std::vector<double> sorted = lowest;
+  std::sort(sorted.begin(), sorted.end());
+  const double floor = sorted[sorted.size() / 20];
+  const double median = sorted[sorted.size() / 2];
+  return (median - floor) / hip;
+}
+
+// Above this (MedianHeightAboveFloor) the performer spends most of the clip off the
+// floor, so the floor is not where the body stands at the median frame.
+constexpr double kOffTheFloor = 0.12;
+
 }  // namespace smd::testing
 
 #endif  // SMD_TESTS_MOTION_CMU_CLIPS_H_

@@ -24,6 +24,7 @@
 #include "core/motion/internal/clip_posing.h"
 #include "core/motion/joint_mapping.h"
 #include "core/motion/motion_descriptions.h"
+#include "tests/motion/cmu_clips.h"
 #include "tests/testing/shared_data.h"
 
 namespace smd {
@@ -283,49 +284,52 @@ TEST_P(EveryAction, WithinJointLimitsAndSmooth) {
 }
 
 TEST(ProceduralMotion, GaitBoundsHoldForRealCapture) {
-  // The gait leg bounds above are no stricter than real people: every CMU walk and run
-  // passes them on the legs. The first and last 3 frames are left out (the clips start
-  // from a T-pose), and so is 09_10, a damaged capture (see bvh_retarget_test.cc).
+  // The gait leg bounds above are no stricter than real people: every CMU walk and run of
+  // both folders (bvh/ and bvh-mb/, testing::ListCmuClips) passes them on the legs. The
+  // first and last 3 frames are left out (the clips blend in from their T-pose), and so
+  // is bvh/09_10, a damaged capture (see bvh_retarget_test.cc).
   SMD_SHARED_FILE_OR_SKIP(tsv, "cmu-mocap/descriptions.tsv");
-  absl::StatusOr<std::map<std::string, std::string>> descriptions = ReadDescriptionsTsv(tsv);
-  ASSERT_TRUE(descriptions.ok()) << descriptions.status();
+  SMD_SHARED_FILE_OR_SKIP(tsv_mb, "cmu-mocap/bvh-mb/descriptions.tsv");
+  absl::StatusOr<std::vector<testing::CmuClip>> clips =
+      testing::ListCmuClips(testing::SharedDataDirectory());
+  ASSERT_TRUE(clips.ok()) << clips.status();
   const Fixture& fx = Shared();
   std::vector<JointMapping> mappings;
-  for (const char* name : {"cmu_daz_to_smpl.json", "cmu_asf_to_smpl.json"}) {
+  for (const char* name : {"cmu_daz_to_smpl.json", "cmu_asf_to_smpl.json", "cmu_mb_to_smpl.json"}) {
     absl::StatusOr<JointMapping> m =
         ReadJointMapping(absl::StrCat(SMD_SOURCE_DIR, "/models/retarget/", name));
     ASSERT_TRUE(m.ok()) << m.status();
     mappings.push_back(*std::move(m));
   }
-  int checked = 0;
-  for (const auto& [stem, description] : *descriptions) {
-    const std::string action = ActionLabelFromDescription(description);
-    if ((action != "walk" && action != "run") || stem == "09_10") continue;
-    const std::string path = testing::SharedDataDirectory() + "/cmu-mocap/bvh/" + stem + ".bvh";
-    absl::StatusOr<BvhMotion> bvh = ReadBvh(path);
+  std::map<std::string, int> checked;
+  for (const testing::CmuClip& c : *clips) {
+    const std::string action = ActionLabelFromDescription(c.description);
+    if ((action != "walk" && action != "run") || (c.folder == "bvh" && c.stem == "09_10")) continue;
+    absl::StatusOr<BvhMotion> bvh = ReadBvh(c.path);
     ASSERT_TRUE(bvh.ok()) << bvh.status();
     absl::StatusOr<const JointMapping*> mapping = ChooseJointMapping(mappings, *bvh, fx.body);
-    ASSERT_TRUE(mapping.ok()) << path << ": " << mapping.status();
+    ASSERT_TRUE(mapping.ok()) << c.path << ": " << mapping.status();
     RetargetOptions options;
     options.fps = 20;
-    options.drop_first_frame = *mapping == &mappings[0];  // as the CMU import tests
+    options.drop_first_frame = testing::FirstFrameIsAddedRestPose(*bvh);  // as the CMU import tests
     // The performers' own legs: no grounding leg IK (it adds up to ~0.02 rad of accel).
     options.contact.lift_below_ground = false;
     absl::StatusOr<MotionClip> clip = RetargetBvh(*bvh, fx.body, **mapping, options);
-    ASSERT_TRUE(clip.ok()) << path << ": " << clip.status();
+    ASSERT_TRUE(clip.ok()) << c.path << ": " << clip.status();
     const int trim = 3, n = clip->num_frames() - 2 * trim;
-    ASSERT_GT(n, 10) << path;
+    ASSERT_GT(n, 10) << c.path;
     MotionClip inner = *clip;
     inner.root_translation = RowMatrixXf(clip->root_translation.middleRows(trim, n));
     inner.joint_rotations = RowMatrixXf(clip->joint_rotations.middleRows(trim, n));
     const SmoothnessReport legs = MeasureSmoothness(inner, kLegJoints);
-    std::printf("%s (%s): legs step %.3f accel %.3f\n", stem.c_str(), action.c_str(),
-                legs.max_step, legs.max_accel);
-    EXPECT_LT(legs.max_step, kMaxGaitLegStep) << stem;
-    EXPECT_LT(legs.max_accel, kMaxGaitLegAccel) << stem;
-    ++checked;
+    std::printf("%s/%s (%s): legs step %.3f accel %.3f\n", c.folder.c_str(), c.stem.c_str(),
+                action.c_str(), legs.max_step, legs.max_accel);
+    EXPECT_LT(legs.max_step, kMaxGaitLegStep) << c.path;
+    EXPECT_LT(legs.max_accel, kMaxGaitLegAccel) << c.path;
+    ++checked[c.folder];
   }
-  EXPECT_GE(checked, 35);
+  EXPECT_GE(checked["bvh"], 35);
+  EXPECT_GE(checked["bvh-mb"], 5);
 }
 
 TEST(ProceduralMotion, GaitsOnManySeeds) {
