@@ -16,7 +16,9 @@
 #   libzip         - the ZIP container of .npz files (SMPL models, AMASS, NPZ export)
 #   tinygltf       - glTF 2.0 (.glb) motion export
 #   grpc/protobuf  - smd-server and smd-client (gRPC 1.51, Protobuf 3.21, protoc plugin)
-#   cpp-httplib    - the server's /metrics HTTP endpoint (prometheus-cpp is not in Debian 12)
+#   prometheus-cpp - the server's metrics registry and /metrics endpoint (prometheus-cpp-dev;
+#                    there is no libprometheus-cpp-dev)
+#   cpp-httplib    - tests: the HTTP client that scrapes /metrics and queries Prometheus
 #   openssl        - tests make throwaway TLS certificates
 #   prometheus     - a real Prometheus scrapes smd-server in the integration tests
 #   python3-grpcio - an independent gRPC client (Python stubs generated from the .proto)
@@ -41,10 +43,10 @@ build_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev zlib1g-dev libtinygltf-dev libzip-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
-  libcpp-httplib-dev
+  prometheus-cpp-dev
 )
 test_packages=(
-  openssl prometheus python3-grpcio python3-protobuf
+  openssl prometheus python3-grpcio python3-protobuf libcpp-httplib-dev
   clang libclang-rt-14-dev
   chromium
   podman runc debootstrap podman-compose

@@ -1,8 +1,9 @@
 # smd-server and the generated smd.v1 API (also used by smd-client and the tests).
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+# Metrics: the registry and families (core) and the /metrics HTTP endpoint (pull), from
+# Debian's prometheus-cpp-dev 1.0.1.
+find_package(prometheus-cpp CONFIG REQUIRED)
 
 # smd.v1 and the standard health protocol (typed health stubs for clients and tests).
 set(SMD_PROTOS ${PROJECT_SOURCE_DIR}/proto/smd/v1/smd.proto
@@ -28,10 +29,13 @@ target_include_directories(smd_proto PUBLIC ${SMD_PROTO_OUT})
 target_link_libraries(smd_proto PUBLIC gRPC::grpc++ protobuf::libprotobuf)
 
 add_library(smd_server_lib STATIC
-  auth.cc embedding_cache.cc logging.cc metrics.cc metrics_endpoint.cc motion_service.cc
-  request_validation.cc scheduler.cc server_metrics.cc)
+  auth.cc condition_encoder.cc denoiser.cc embedding_cache.cc logging.cc metrics_endpoint.cc motion_service.cc
+  request_validation.cc scheduler.cc server_metrics.cc worker_pool.cc)
 target_include_directories(smd_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smd_server_lib PUBLIC smd_core smd_proto PRIVATE PkgConfig::HTTPLIB)
+target_link_libraries(smd_server_lib PUBLIC smd_core smd_proto absl::synchronization prometheus-cpp::core PRIVATE prometheus-cpp::pull nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# metrics_endpoint.cc raises civetweb's too-small thread stacks (see there); executables
+# must export that pthread_attr_setstacksize so that libcivetweb binds to it.
+target_link_options(smd_server_lib INTERFACE -Wl,--export-dynamic-symbol=pthread_attr_setstacksize)
 
 add_executable(smd-server main.cc)
 target_link_libraries(smd-server PRIVATE smd_server_lib gRPC::grpc++_reflection

@@ -49,7 +49,6 @@ ABSL_FLAG(std::string, address, "127.0.0.1:50051",
 ABSL_FLAG(std::string, device, "cpu", "cpu, cuda or cuda:N");
 ABSL_FLAG(int, max_rows, 48, "STAE rows per denoising step (requests x guidance rows)");
 ABSL_FLAG(int, max_queue, 64, "requests waiting beyond the running ones; more get RESOURCE_EXHAUSTED");
-ABSL_FLAG(int, default_steps, 50, "denoising steps when a request gives none");
 ABSL_FLAG(double, grace_seconds, 30, "on SIGTERM, how long running generations may take to finish");
 ABSL_FLAG(int, max_chunk_bytes, 3 << 20, "payload bytes per streamed MotionChunk");
 ABSL_FLAG(std::string, metrics_address, "0.0.0.0:9464",
@@ -93,6 +92,8 @@ bool ApplyEnvironment() {
 // Runs one short generation end to end, so that first-call costs (allocator growth,
 // OpenBLAS threads, CUDA kernel loading) are paid before health reports SERVING.
 absl::Status WarmUp(smd::ModelBundle& bundle, smd::server::Scheduler& scheduler) {
+  // The encoders' first calls are paid here too (the service's ConditionEncoder makes the
+  // same calls, batched).
   smd::MotionGenerator generator(&bundle);
   absl::StatusOr<torch::Tensor> shape = generator.ShapeEmbedding(bundle.body.TemplateMesh().vertices);
   if (!shape.ok()) return shape.status();
@@ -175,29 +176,29 @@ int main(int argc, char** argv) {
                                       {"body_model", bundle->body.body_model_id},
                                       {"k", std::to_string(bundle->config.k)},
                                       {"device", device->str()}});
+  smd::server::BundleDenoiser denoiser(&*bundle);
   {
     // On a scheduler of its own, so that the metrics count only real traffic.
-    smd::server::Scheduler warm_up_scheduler(&*bundle, {.max_rows = absl::GetFlag(FLAGS_max_rows)});
+    smd::server::Scheduler warm_up_scheduler(&denoiser, {.max_rows = absl::GetFlag(FLAGS_max_rows)});
     if (absl::Status warm = WarmUp(*bundle, warm_up_scheduler); !warm.ok()) {
       spdlog::error("warm-up generation failed: {}", warm.ToString());
       return 1;
     }
   }
-  smd::server::Scheduler scheduler(&*bundle, {.max_rows = absl::GetFlag(FLAGS_max_rows),
+  smd::server::Scheduler scheduler(&denoiser, {.max_rows = absl::GetFlag(FLAGS_max_rows),
                                               .max_queue = absl::GetFlag(FLAGS_max_queue),
                                               .metrics = &metrics});
-  options.limits.default_steps = absl::GetFlag(FLAGS_default_steps);
   options.limits.max_chunk_bytes = absl::GetFlag(FLAGS_max_chunk_bytes);
   options.model_name = model_name;
   options.metrics = &metrics;
   smd::server::MotionService service(&*bundle, &scheduler, options);
 
-  smd::server::MetricsEndpoint metrics_endpoint([&] {
+  // The load gauges are read from the scheduler on each scrape, before the registry.
+  smd::server::MetricsEndpoint metrics_endpoint(metrics.registry, [&] {
     const smd::server::SchedulerLoad load = scheduler.Load();
     metrics.active_requests.Set(load.active);
     metrics.queued_requests.Set(load.queued);
     metrics.pending_denoise_steps.Set(static_cast<double>(load.pending_steps));
-    return metrics.registry.Render();
   });
   const std::string metrics_address = absl::GetFlag(FLAGS_metrics_address);
   if (!metrics_address.empty()) {

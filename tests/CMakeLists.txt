@@ -1,6 +1,9 @@
 # One GoogleTest binary per layer folder (tests/<layer>/*_test.cc), each registered with
 # CTest test by test. Linking against LibTorch is the slow step, so layers share a binary.
 include(GoogleTest)
+# The tests' HTTP client (scraping /metrics, querying Prometheus): Debian's cpp-httplib.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 file(GLOB SMD_TEST_LAYERS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(layer_dir ${SMD_TEST_LAYERS})
   if(NOT IS_DIRECTORY ${layer_dir})
@@ -34,6 +37,7 @@ foreach(layer_dir ${SMD_TEST_LAYERS})
 endforeach()
 # The soak test's label "soak", set by a file CTest reads after the discovered tests.
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/server/soak_labels.cmake)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/cuda_labels.cmake)
 
 # The containers for real (scripts/container-test.sh): the image from the Dockerfile, the
 # server container, the Compose stack and its Prometheus. It runs with

@@ -11,7 +11,8 @@
 
 namespace smd::testing {
 
-// GET /metrics parsed into {"name{labels}": value}.
+// GET /metrics parsed into {"name{labels}": value}. The page is prometheus-cpp's text
+// format (labels in name order, no timestamps); this client asks for no compression.
 inline std::map<std::string, double> Scrape(int port) {
   httplib::Client client("127.0.0.1", port);
   httplib::Result response = client.Get("/metrics");
@@ -20,7 +21,10 @@ inline std::map<std::string, double> Scrape(int port) {
     ADD_FAILURE() << "GET /metrics on port " << port << " failed";
     return values;
   }
-  EXPECT_NE(response->get_header_value("Content-Type").find("text/plain; version=0.0.4"), std::string::npos);
+  // prometheus-cpp 1.0.1 sends "text/plain; charset=utf-8", without "version=0.0.4":
+  // Prometheus reads text/plain as the 0.0.4 text format.
+  EXPECT_EQ(response->get_header_value("Content-Type").rfind("text/plain", 0), 0u)
+      << response->get_header_value("Content-Type");
   std::istringstream lines(response->body);
   std::string line;
   while (std::getline(lines, line)) {
