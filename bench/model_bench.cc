@@ -91,7 +91,7 @@ void BM_Sample(benchmark::State& state) {
     for (int i = 0; i < plan.num_steps(); ++i) {
       std::vector<DenoiseItem> items;
       for (int64_t b = 0; b < B; ++b) items.push_back({x[b], plan.timestep(i), z_d[b], z_s[b], {0.85f, 0.7f}});
-      torch::Tensor x0 = torch::stack(GuidedPredictions(*bundle, items));
+      torch::Tensor x0 = torch::stack(*GuidedPredictions(*bundle, items));
       x = plan.Step(i, x, x0, plan.NeedsNoise(i) ? torch::randn_like(x) : torch::Tensor());
     }
     benchmark::DoNotOptimize(x);

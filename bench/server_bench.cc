@@ -136,9 +136,9 @@ double OfflineSamplesPerSecond(const std::string& model, const v1::GenerateMotio
     for (int i = 0; i < plan.num_steps(); ++i) {
       std::vector<DenoiseItem> items;
       for (int b = 0; b < motions; ++b) items.push_back({x[b], plan.timestep(i), z_d, z_s, {0.85f, 0.7f}});
-      x = plan.Step(i, x, torch::stack(GuidedPredictions(bundle, items)), torch::Tensor());
+      x = plan.Step(i, x, torch::stack(*GuidedPredictions(bundle, items)), torch::Tensor());
     }
-    for (int b = 0; b < motions; ++b) DecodeSample(bundle, x[b]);
+    for (int b = 0; b < motions; ++b) benchmark::DoNotOptimize(*DecodeSample(bundle, x[b]));
   };
   run();  // warm-up
   const Clock::time_point start = Clock::now();

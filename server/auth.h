@@ -22,7 +22,8 @@ struct TlsFiles {
 // the file and the problem (missing, unreadable, only one of certificate and key, ...).
 absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeServerCredentials(const TlsFiles& files);
 
-// "authorization: Bearer <token>" on every call, compared in constant time.
+// "authorization: Bearer <token>" on every call, compared in constant time. Immutable after
+// construction, so Check may run on every gRPC thread at once.
 class TokenAuth {
  public:
   TokenAuth() = default;  // no token: every call is allowed

@@ -1,6 +1,7 @@
 // A least-recently-used cache of condition embeddings keyed by content: game backends send
 // the same characters and prompts again and again, and a shape embedding costs a spectral
-// transform and an encoder forward per request. Not thread-safe (the service holds a lock).
+// transform and an encoder forward per request. Thread-compatible: the ConditionEncoder
+// uses it from its own thread only.
 #ifndef SMD_SERVER_EMBEDDING_CACHE_H_
 #define SMD_SERVER_EMBEDDING_CACHE_H_
 

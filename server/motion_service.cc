@@ -1,15 +1,19 @@
 #include "server/motion_service.h"
 
+#include <algorithm>
 #include <chrono>
-#include <optional>
 #include <cstring>
 #include <random>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/model/motion_generator.h"
+#include "core/util/torch_status.h"
 #include "server/logging.h"
+#include "server/queued_writer.h"
 #include "spdlog/spdlog.h"
 
 namespace smd::server {
@@ -24,86 +28,30 @@ std::string TensorBytes(const torch::Tensor& t) {
   return std::string(static_cast<const char*>(c.data_ptr()), c.numel() * c.element_size());
 }
 
-// A server-streaming reactor that accepts messages from any thread and writes them one
-// at a time, in order; Close() finishes the call after the queued messages. gRPC allows
-// one outstanding write per stream, so everything else waits in the queue. StartWrite and
-// Finish are called outside the lock, because gRPC may run reactions (and OnDone, which
-// deletes the reactor) on other threads as soon as they are issued.
-template <typename T>
-class QueuedWriter : public grpc::ServerWriteReactor<T> {
- public:
-  // `on_close`, if given, sees the call's final status once (for metrics).
-  explicit QueuedWriter(std::function<void(const grpc::Status&)> on_close = nullptr)
-      : on_close_(std::move(on_close)) {}
+using ResponseWriter = QueuedWriter<grpc::ByteBuffer>;
 
-  void Send(T message) {
-    std::unique_lock<std::mutex> lock(mu_);
-    if (closed_ || broken_) return;
-    queue_.push_back(std::move(message));
-    if (!writing_) StartNextLocked(lock);
+// One GenerateMotionResponse, serialized for the raw GenerateMotion stream.
+void SendResponse(ResponseWriter* writer, const v1::GenerateMotionResponse& response) {
+  grpc::Slice slice(response.SerializeAsString());
+  writer->Send(grpc::ByteBuffer(&slice, 1));
+}
+
+// The request's bytes, parsed. INVALID_ARGUMENT when they are not a GenerateMotionRequest
+// (truncated, garbage, or a string field that is not valid UTF-8, which protobuf refuses).
+absl::StatusOr<v1::GenerateMotionRequest> ParseRequest(const grpc::ByteBuffer& bytes) {
+  std::vector<grpc::Slice> slices;
+  if (!bytes.Dump(&slices).ok()) return absl::InvalidArgumentError("request: could not be read");
+  std::string data;
+  data.reserve(bytes.Length());
+  for (const grpc::Slice& slice : slices) data.append(reinterpret_cast<const char*>(slice.begin()), slice.size());
+  v1::GenerateMotionRequest request;
+  if (!request.ParseFromString(data)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "request: its ", data.size(), " bytes are not a valid smd.v1.GenerateMotionRequest (truncated or "
+        "corrupt, or a string field such as text is not valid UTF-8)"));
   }
-
-  void Close(const grpc::Status& status) {
-    std::unique_lock<std::mutex> lock(mu_);
-    if (closed_) return;
-    closed_ = true;
-    status_ = status;
-    if (on_close_) on_close_(status);
-    if (!writing_) {
-      lock.unlock();
-      this->Finish(status);
-    }
-  }
-
-  void SetOnCancel(std::function<void()> f) {
-    std::lock_guard<std::mutex> lock(mu_);
-    on_cancel_ = std::move(f);
-  }
-
-  void OnWriteDone(bool ok) override {
-    std::unique_lock<std::mutex> lock(mu_);
-    writing_ = false;
-    if (!ok) {  // the client is gone: drop what is queued; Close still finishes the call
-      broken_ = true;
-      queue_.clear();
-    }
-    if (!queue_.empty()) {
-      StartNextLocked(lock);
-    } else if (closed_) {
-      const grpc::Status status = status_;
-      lock.unlock();
-      this->Finish(status);
-    }
-  }
-
-  void OnCancel() override {
-    std::function<void()> f;
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      f = on_cancel_;
-    }
-    if (f) f();
-  }
-
-  void OnDone() override { delete this; }
-
- private:
-  void StartNextLocked(std::unique_lock<std::mutex>& lock) {
-    writing_ = true;
-    current_ = std::move(queue_.front());
-    queue_.pop_front();
-    lock.unlock();
-    this->StartWrite(&current_);
-  }
-
-  std::mutex mu_;
-  std::deque<T> queue_;
-  T current_;
-  bool writing_ = false, closed_ = false, broken_ = false;
-  grpc::Status status_;
-  std::function<void()> on_cancel_;
-  std::function<void(const grpc::Status&)> on_close_;
-};
+  return request;
+}
 
 // The client's deadline on the scheduler's clock.
 Clock::time_point SteadyDeadline(const grpc::CallbackServerContext& context) {
@@ -118,7 +66,7 @@ Clock::time_point SteadyDeadline(const grpc::CallbackServerContext& context) {
 // Splits a finished motion into MotionChunks and streams them, then Done.
 void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const GenerationJob& job,
                   const torch::Tensor& x0_cpu, Clock::time_point received, ServerMetrics* metrics,
-                  QueuedWriter<v1::GenerateMotionResponse>* writer) {
+                  ResponseWriter* writer) {
   torch::NoGradGuard no_grad;
   const int k = bundle.config.k;
   const int F = static_cast<int>(x0_cpu.size(0));
@@ -167,7 +115,7 @@ void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const Generat
     if (first == 0 && metrics != nullptr) {
       metrics->time_to_first_chunk.Observe(std::chrono::duration<double>(Clock::now() - received).count());
     }
-    writer->Send(std::move(response));
+    SendResponse(writer, response);
   }
   const Clock::time_point now = Clock::now();
   v1::GenerateMotionResponse response;
@@ -179,51 +127,26 @@ void StreamMotion(ModelBundle& bundle, const GenerationSpec& spec, const Generat
   done->set_seed(job.seed);
   done->set_frames(F);
   if (metrics != nullptr) metrics->generated_frames.Increment(F);
-  writer->Send(std::move(response));
+  SendResponse(writer, response);
   writer->Close(grpc::Status::OK);
 }
 
 }  // namespace
 
-TaskThread::TaskThread() : thread_([this] {
-  for (;;) {
-    std::function<void()> task;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      cv_.wait(lock, [&] { return stopping_ || !tasks_.empty(); });
-      if (tasks_.empty()) return;
-      task = std::move(tasks_.front());
-      tasks_.pop_front();
-    }
-    task();
-  }
-}) {}
-
-TaskThread::~TaskThread() {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    stopping_ = true;
-  }
-  cv_.notify_one();
-  thread_.join();
-}
-
-void TaskThread::Post(std::function<void()> task) {
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    tasks_.push_back(std::move(task));
-  }
-  cv_.notify_one();
-}
-
 MotionService::MotionService(ModelBundle* bundle, Scheduler* scheduler, ServiceOptions options)
-    : bundle_(bundle), scheduler_(scheduler), options_(std::move(options)) {}
+    : bundle_(bundle),
+      scheduler_(scheduler),
+      options_(std::move(options)),
+      encoder_(bundle),
+      // Two finishing threads: a long motion's foot locking does not hold back a short
+      // one's stream, and on 2-core machines the denoising thread keeps a core.
+      finishing_(/*threads=*/2) {}
 
-grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMotion(
-    grpc::CallbackServerContext* context, const v1::GenerateMotionRequest* request) {
+grpc::ServerWriteReactor<grpc::ByteBuffer>* MotionService::GenerateMotion(grpc::CallbackServerContext* context,
+                                                                          const grpc::ByteBuffer* bytes) {
   const Clock::time_point received = Clock::now();
   ServerMetrics* metrics = options_.metrics;
-  auto* writer = new QueuedWriter<v1::GenerateMotionResponse>([metrics, received](const grpc::Status& status) {
+  auto* writer = new ResponseWriter([metrics, received](const grpc::Status& status) {
     if (metrics == nullptr) return;
     metrics->requests.WithLabel(absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code())))
         .Increment();
@@ -237,6 +160,11 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
     writer->Close(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
     return writer;
   }
+  absl::StatusOr<v1::GenerateMotionRequest> request = ParseRequest(*bytes);
+  if (!request.ok()) {
+    writer->Close(ToGrpc(request.status()));
+    return writer;
+  }
   absl::StatusOr<GenerationSpec> validated = ValidateGenerateRequest(*request, *bundle_, limits_);
   if (!validated.ok()) {
     writer->Close(ToGrpc(validated.status()));
@@ -247,43 +175,25 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
 
   auto job = std::make_shared<GenerationJob>();
   job->id = spec->request_id;
-  {
-    // Embeddings are computed once per distinct body and condition (EmbeddingCache).
-    std::lock_guard<std::mutex> lock(embed_mu_);
-    MotionGenerator generator(bundle_);
-    const std::string shape_key =
-        request->body().has_shape() ? EmbeddingCache::Key("shape", request->body().shape().SerializeAsString())
-                                    : EmbeddingCache::Key("body", request->body().vertices());
-    const std::string dynamic_key = spec->text.empty() ? EmbeddingCache::Key("action", spec->action)
-                                                       : EmbeddingCache::Key("text", spec->text);
-    auto cached = [](EmbeddingCache& cache, const std::string& key,
-                     const std::function<absl::StatusOr<torch::Tensor>()>& compute)
-        -> absl::StatusOr<torch::Tensor> {
-      if (std::optional<torch::Tensor> hit = cache.Get(key)) return *hit;
-      absl::StatusOr<torch::Tensor> z = compute();
-      if (z.ok()) cache.Put(key, *z);
-      return z;
-    };
-    absl::StatusOr<torch::Tensor> shape =
-        cached(shapes_, shape_key, [&] { return generator.ShapeEmbedding(spec->target); });
-    absl::StatusOr<torch::Tensor> dynamic = cached(conditions_, dynamic_key, [&] {
-      return spec->text.empty() ? generator.ActionEmbedding(spec->action) : generator.TextEmbedding(spec->text);
-    });
-    for (const absl::Status& st : {shape.status(), dynamic.status()}) {
-      if (!st.ok()) {
-        writer->Close(ToGrpc(st));
-        return writer;
-      }
-    }
-    job->shape = *shape;
-    job->dynamic = *dynamic;
-  }
   job->frames = spec->frames;
   job->sampler = spec->sampler;
   job->guidance = spec->guidance;
   job->seed = spec->seed.has_value() ? *spec->seed : (static_cast<uint64_t>(std::random_device{}()) << 32 | std::random_device{}());
   job->preview_every = spec->preview_every;
   job->deadline = SteadyDeadline(*context);
+
+  // A deadline the queue's rows cannot meet is refused now, not after waiting for it.
+  const SchedulerEstimate estimate = scheduler_->Estimate(*job);
+  if (estimate.measured && job->deadline != Clock::time_point::max() &&
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(estimate.finish_seconds)) >
+          job->deadline) {
+    writer->Close(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                               absl::StrFormat("the server is busy: estimated finish in %.1f s is past "
+                                               "the deadline; retry in %.1f s or with a longer deadline",
+                                               estimate.finish_seconds, estimate.start_seconds)));
+    return writer;
+  }
+
   const int k = bundle_->config.k;
   job->on_progress = [writer, spec, k](int step, int steps, const torch::Tensor& preview) {
     v1::GenerateMotionResponse response;
@@ -295,8 +205,9 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
       p->set_preview_coefficients(spec->preview_coefficients);
       p->set_preview_rows(TensorBytes(rows));
     }
-    writer->Send(std::move(response));
+    SendResponse(writer, response);
   };
+  // The job's callbacks hold it weakly: the job must not own itself.
   std::weak_ptr<GenerationJob> weak_job = job;
   job->on_done = [this, writer, spec, weak_job, received](absl::StatusOr<torch::Tensor> x0) {
     std::shared_ptr<GenerationJob> job = weak_job.lock();
@@ -305,47 +216,70 @@ grpc::ServerWriteReactor<v1::GenerateMotionResponse>* MotionService::GenerateMot
       writer->Close(ToGrpc(x0.status()));
       return;
     }
-    output_.Post([this, writer, spec, job, received, x0 = *std::move(x0)] {
-      try {
+    finishing_.Post([this, writer, spec, job, received, x0 = *std::move(x0)] {
+      absl::Status streamed = TorchCall("finishing", [&] {
         StreamMotion(*bundle_, *spec, *job, x0, received, options_.metrics, writer);
+      });
+      if (streamed.ok()) {
         RequestLog(spdlog::level::info, spec->request_id, "done: {} frames, {} steps", x0.size(0),
                    job->sampler.steps);
-      } catch (const std::exception& e) {
-        RequestLog(spdlog::level::err, spec->request_id, "decoding failed: {}", e.what());
-        writer->Close(grpc::Status(grpc::StatusCode::INTERNAL, e.what()));
+      } else {
+        RequestLog(spdlog::level::err, spec->request_id, "finishing failed: {}", streamed.ToString());
+        writer->Close(grpc::Status(grpc::StatusCode::INTERNAL, std::string(streamed.message())));
       }
     });
   };
-  writer->SetOnCancel([weak_job] {
-    if (auto j = weak_job.lock()) j->cancelled = true;
-  });
-
-  const auto [start_s, finish_s] = scheduler_->Estimate(*job);
-  if (start_s > 0 && job->deadline != Clock::time_point::max() &&
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(finish_s)) >
-          job->deadline) {
-    writer->Close(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                               absl::StrFormat("the server is busy: estimated finish in %.1f s is past "
-                                               "the deadline; retry in %.1f s or with a longer deadline",
-                                               finish_s, start_s)));
-    return writer;
-  }
-  job->on_accepted = [writer, spec, start_s = start_s, finish_s = finish_s](int position) {
+  job->on_accepted = [writer, spec, estimate](int position) {
     v1::GenerateMotionResponse response;
     v1::Accepted* a = response.mutable_accepted();
     a->set_request_id(spec->request_id);
     a->set_queue_position(position);
-    a->set_estimated_start_seconds(start_s);
-    a->set_estimated_finish_seconds(finish_s);
-    writer->Send(std::move(response));
+    a->set_estimated_start_seconds(estimate.start_seconds);
+    a->set_estimated_finish_seconds(estimate.finish_seconds);
+    for (const std::string& w : spec->warnings) a->add_warnings(w);
+    SendResponse(writer, response);
   };
-  absl::StatusOr<int> position = scheduler_->Submit(job);
-  if (!position.ok()) {
-    writer->Close(ToGrpc(position.status()));
-    return writer;
-  }
-  RequestLog(spdlog::level::info, spec->request_id, "accepted: {} frames, {}-{}, queue position {}",
-             job->frames, SamplerKindName(job->sampler.kind), job->sampler.steps, *position);
+  writer->SetOnCancel([this, weak_job] {
+    std::shared_ptr<GenerationJob> job = weak_job.lock();
+    if (job == nullptr) return;
+    // gRPC cancels a call whose deadline passed: counted as DEADLINE_EXCEEDED, as the
+    // client sees it, not as CANCELLED. (The two clocks differ by a few ms.)
+    if (job->deadline != Clock::time_point::max() &&
+        Clock::now() + std::chrono::milliseconds(50) >= job->deadline) {
+      job->expired = true;
+    }
+    scheduler_->Cancel(job);
+  });
+
+  ConditionRequest conditions;
+  conditions.shape_key = request->body().has_shape()
+                             ? EmbeddingCache::Key("shape", request->body().shape().SerializeAsString())
+                             : EmbeddingCache::Key("body", request->body().vertices());
+  conditions.dynamic_key = spec->text.empty() ? EmbeddingCache::Key("action", spec->action)
+                                              : EmbeddingCache::Key("text", spec->text);
+  conditions.target = spec->target;
+  conditions.text = spec->text;
+  conditions.action = spec->action;
+  conditions.done = [this, writer, spec, job](absl::StatusOr<ConditionEmbeddings> z) {
+    if (!z.ok()) {
+      writer->Close(ToGrpc(z.status()));
+      return;
+    }
+    if (absl::Status ended = EndedBefore(*job, Clock::now(), "it started"); !ended.ok()) {
+      writer->Close(ToGrpc(ended));
+      return;
+    }
+    job->shape = z->shape;
+    job->dynamic = z->dynamic;
+    absl::StatusOr<int> position = scheduler_->Submit(job);
+    if (!position.ok()) {
+      writer->Close(ToGrpc(position.status()));
+      return;
+    }
+    RequestLog(spdlog::level::info, spec->request_id, "accepted: {} frames, {}-{}, queue position {}",
+               job->frames, SamplerKindName(job->sampler.kind), job->sampler.steps, *position);
+  };
+  encoder_.Post(std::move(conditions));
   return writer;
 }
 
@@ -376,10 +310,11 @@ grpc::ServerUnaryReactor* MotionService::GetModelInfo(grpc::CallbackServerContex
   for (const std::string& a : bundle_->action_names) reply->add_actions(a);
   for (const std::string& j : bundle_->body.joint_names) reply->add_joint_names(j);
   reply->set_diffusion_steps(bundle_->diffusion_steps);
-  reply->set_default_sampler(limits_.default_sampler == SamplerKind::kDdpm ? v1::SAMPLER_DDPM : v1::SAMPLER_DDIM);
-  reply->set_default_steps(limits_.default_steps);
-  reply->set_default_guidance_dynamic(0.85f);
-  reply->set_default_guidance_shape(0.7f);
+  const GenerationDefaults& defaults = bundle_->defaults;
+  reply->set_default_sampler(defaults.sampler.kind == SamplerKind::kDdpm ? v1::SAMPLER_DDPM : v1::SAMPLER_DDIM);
+  reply->set_default_steps(defaults.sampler.steps);
+  reply->set_default_guidance_dynamic(defaults.guidance.dynamic);
+  reply->set_default_guidance_shape(defaults.guidance.shape);
   reply->set_max_text_bytes(limits_.max_text_bytes);
   reply->set_max_queue(scheduler_->options().max_queue);
   reply->set_max_batch_rows(scheduler_->options().max_rows);

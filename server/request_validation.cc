@@ -1,5 +1,6 @@
 #include "server/request_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -50,6 +51,81 @@ absl::StatusOr<Vertices> ReadTargetVertices(const v1::TargetBody& body, const Mo
   return v;
 }
 
+// The byte offset of the first invalid UTF-8 sequence (overlong forms, surrogates and code
+// points past U+10FFFF included), or npos. Protobuf refuses such a proto3 string while
+// parsing; this catches a message built in memory, which never was parsed.
+size_t InvalidUtf8At(absl::string_view s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    int length = 0;
+    uint32_t code = 0, min = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      length = 2, code = c & 0x1F, min = 0x80;
+    } else if ((c & 0xF0) == 0xE0) {
+      length = 3, code = c & 0x0F, min = 0x800;
+    } else if ((c & 0xF8) == 0xF0) {
+      length = 4, code = c & 0x07, min = 0x10000;
+    } else {
+      return i;
+    }
+    if (i + length > s.size()) return i;
+    for (int b = 1; b < length; ++b) {
+      const unsigned char next = static_cast<unsigned char>(s[i + b]);
+      if ((next & 0xC0) != 0x80) return i;
+      code = (code << 6) | (next & 0x3F);
+    }
+    if (code < min || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
+    i += length;
+  }
+  return absl::string_view::npos;
+}
+
+// Quoted, comma-separated: "foo", "bar".
+std::string QuotedList(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) absl::StrAppend(&out, out.empty() ? "" : ", ", "\"", w, "\"");
+  return out;
+}
+
+// The text's words checked against what the trained text encoder knows: all unknown is
+// refused (the motion would ignore the prompt entirely), some unknown is served with a
+// warning. A bundle with an external (open-vocabulary) text encoder knows every word.
+absl::Status CheckTextWords(const std::string& text, const ModelBundle& bundle, GenerationSpec* spec) {
+  const std::vector<std::string> words = TokenizeCaption(text);
+  if (words.empty()) return Invalid("text", "has no words");
+  if (bundle.external_text != nullptr) return absl::OkStatus();
+  const int max_tokens = bundle.config.text_max_tokens;
+  std::vector<std::string> unknown;
+  for (size_t i = 0; i < words.size() && static_cast<int>(i) < max_tokens; ++i) {
+    if (bundle.vocabulary.Encode(words[i], 1).front() == TextVocabulary::kUnknown &&
+        std::find(unknown.begin(), unknown.end(), words[i]) == unknown.end()) {
+      unknown.push_back(words[i]);
+    }
+  }
+  const size_t read = std::min(words.size(), static_cast<size_t>(max_tokens));
+  size_t unknown_read = 0;
+  for (size_t i = 0; i < read; ++i) {
+    unknown_read += std::find(unknown.begin(), unknown.end(), words[i]) != unknown.end();
+  }
+  if (unknown_read == read) {
+    return Invalid("text", absl::StrCat("no word is known to the model: ", QuotedList(unknown),
+                                        " (it knows the ", bundle.vocabulary.words().size(),
+                                        " words of its training captions; GetModelInfo lists its actions)"));
+  }
+  if (!unknown.empty()) {
+    spec->warnings.push_back(absl::StrCat("text: words unknown to the model carry no meaning: ", QuotedList(unknown)));
+  }
+  if (static_cast<int>(words.size()) > max_tokens) {
+    spec->warnings.push_back(absl::StrCat("text: only the first ", max_tokens, " of its ", words.size(),
+                                          " words are read"));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<GenerationSpec> ValidateGenerateRequest(const v1::GenerateMotionRequest& request,
@@ -58,6 +134,13 @@ absl::StatusOr<GenerationSpec> ValidateGenerateRequest(const v1::GenerateMotionR
   GenerationSpec spec;
   spec.request_id = request.request_id();
   if (spec.request_id.size() > 128) return Invalid("request_id", "is longer than 128 bytes");
+  for (size_t i = 0; i < spec.request_id.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(spec.request_id[i]);
+    if (c < 0x20 || c > 0x7E) {
+      return Invalid("request_id", absl::StrCat("byte ", i, " (0x", absl::Hex(c, absl::kZeroPad2),
+                                                ") is not printable ASCII"));
+    }
+  }
   absl::StatusOr<Vertices> target = ReadTargetVertices(request.body(), bundle, limits);
   if (!target.ok()) return target.status();
   spec.target = *std::move(target);
@@ -68,7 +151,10 @@ absl::StatusOr<GenerationSpec> ValidateGenerateRequest(const v1::GenerateMotionR
         return Invalid("text", absl::StrCat("is ", request.text().size(), " bytes; the limit is ",
                                             limits.max_text_bytes));
       }
-      if (TokenizeCaption(request.text()).empty()) return Invalid("text", "has no words");
+      if (size_t at = InvalidUtf8At(request.text()); at != absl::string_view::npos) {
+        return Invalid("text", absl::StrCat("is not valid UTF-8 (at byte ", at, ")"));
+      }
+      if (absl::Status words = CheckTextWords(request.text(), bundle, &spec); !words.ok()) return words;
       spec.text = request.text();
       break;
     case v1::GenerateMotionRequest::kAction: {
@@ -81,6 +167,7 @@ absl::StatusOr<GenerationSpec> ValidateGenerateRequest(const v1::GenerateMotionR
       return Invalid("text", "set text or action (the dynamic condition)");
   }
 
+  if (!std::isfinite(request.fps())) return Invalid("fps", "is not a finite number; use 0 for the model's rate");
   if (request.fps() != 0 && std::abs(request.fps() - bundle.fps) > 1e-3) {
     return Invalid("fps", absl::StrCat(request.fps(), " is not the model's rate; use 0 or ", bundle.fps));
   }
@@ -101,16 +188,17 @@ absl::StatusOr<GenerationSpec> ValidateGenerateRequest(const v1::GenerateMotionR
     return Invalid("frames", absl::StrCat(spec.frames, " is outside [1, ", max_frames, "]"));
   }
 
-  spec.guidance.dynamic = request.has_guidance_dynamic() ? request.guidance_dynamic() : 0.85f;
-  spec.guidance.shape = request.has_guidance_shape() ? request.guidance_shape() : 0.7f;
+  const GenerationDefaults& defaults = bundle.defaults;
+  spec.guidance.dynamic = request.has_guidance_dynamic() ? request.guidance_dynamic() : defaults.guidance.dynamic;
+  spec.guidance.shape = request.has_guidance_shape() ? request.guidance_shape() : defaults.guidance.shape;
   if (absl::Status g = ValidateGuidance(spec.guidance); !g.ok()) return g;  // names the field
   switch (request.sampler()) {
-    case v1::SAMPLER_UNSPECIFIED: spec.sampler.kind = limits.default_sampler; break;
+    case v1::SAMPLER_UNSPECIFIED: spec.sampler.kind = defaults.sampler.kind; break;
     case v1::SAMPLER_DDPM: spec.sampler.kind = SamplerKind::kDdpm; break;
     case v1::SAMPLER_DDIM: spec.sampler.kind = SamplerKind::kDdim; break;
     default: return Invalid("sampler", absl::StrCat("unknown value ", request.sampler()));
   }
-  spec.sampler.steps = request.steps() == 0 ? limits.default_steps : request.steps();
+  spec.sampler.steps = request.steps() == 0 ? defaults.sampler.steps : request.steps();
   const int max_steps = std::min(limits.max_steps, bundle.diffusion_steps);
   if (spec.sampler.steps < 1 || spec.sampler.steps > max_steps) {
     return Invalid("steps", absl::StrCat(spec.sampler.steps, " is outside [1, ", max_steps, "]"));

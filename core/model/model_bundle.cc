@@ -45,6 +45,40 @@ absl::Status Expect(bool ok, const std::string& source, const std::string& what)
   return absl::DataLossError(absl::StrCat(source, ": ", what));
 }
 
+// meta["generation_defaults"], checked: a bundle whose defaults cannot run is refused at
+// load, not at its first request. Absent: GenerationDefaults' own values.
+absl::StatusOr<GenerationDefaults> ParseGenerationDefaults(const nlohmann::json& meta, int diffusion_steps,
+                                                           const std::string& source) {
+  GenerationDefaults d;
+  if (!meta.contains("generation_defaults")) return d;
+  const nlohmann::json& j = meta["generation_defaults"];
+  const std::string field = source + ": metadata generation_defaults";
+  if (!j.is_object()) return absl::DataLossError(absl::StrCat(field, " is not an object"));
+  if (j.contains("sampler")) {
+    if (!j["sampler"].is_string()) return absl::DataLossError(absl::StrCat(field, ".sampler is not a string"));
+    absl::StatusOr<SamplerKind> kind = ParseSamplerKind(j["sampler"].get<std::string>());
+    if (!kind.ok()) return absl::DataLossError(absl::StrCat(field, ".sampler: ", kind.status().message()));
+    d.sampler.kind = *kind;
+  }
+  if (j.contains("steps")) {
+    if (!j["steps"].is_number_integer()) return absl::DataLossError(absl::StrCat(field, ".steps is not an integer"));
+    d.sampler.steps = j["steps"].get<int>();
+  }
+  if (d.sampler.steps < 1 || d.sampler.steps > diffusion_steps) {
+    return absl::DataLossError(absl::StrCat(field, ".steps ", d.sampler.steps, " is outside [1, ", diffusion_steps, "]"));
+  }
+  for (auto [key, value] : {std::pair{"guidance_dynamic", &d.guidance.dynamic},
+                            std::pair{"guidance_shape", &d.guidance.shape}}) {
+    if (!j.contains(key)) continue;
+    if (!j[key].is_number()) return absl::DataLossError(absl::StrCat(field, ".", key, " is not a number"));
+    *value = j[key].get<float>();
+  }
+  if (absl::Status g = ValidateGuidance(d.guidance); !g.ok()) {
+    return absl::DataLossError(absl::StrCat(field, ": ", g.message()));
+  }
+  return d;
+}
+
 }  // namespace
 
 BundleBody BundleBody::FromBodyModel(const BodyModel& body) {
@@ -184,6 +218,10 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   nlohmann::json meta;
   meta["config"] = nlohmann::json::parse(StaeConfigToJson(b.config));
   meta["diffusion_steps"] = b.diffusion_steps;
+  meta["generation_defaults"] = {{"sampler", SamplerKindName(b.defaults.sampler.kind)},
+                                 {"steps", b.defaults.sampler.steps},
+                                 {"guidance_dynamic", b.defaults.guidance.dynamic},
+                                 {"guidance_shape", b.defaults.guidance.shape}};
   meta["fps"] = b.fps;
   meta["action_names"] = b.action_names;
   meta["vocabulary"] = b.vocabulary.words();
@@ -241,6 +279,7 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
   b.fps = meta.value("fps", 0.0);
   SMD_RETURN_IF_ERROR(Expect(b.diffusion_steps >= 1 && b.fps > 0, path,
                              "diffusion_steps and fps must be positive"));
+  SMD_ASSIGN_OR_RETURN(b.defaults, ParseGenerationDefaults(meta, b.diffusion_steps, path));
   b.action_names = meta.value("action_names", std::vector<std::string>{});
   SMD_RETURN_IF_ERROR(Expect(static_cast<int>(b.action_names.size()) == b.config.num_actions,
                              path, absl::StrCat(b.action_names.size(), " action names for a model of ",

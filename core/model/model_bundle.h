@@ -27,6 +27,8 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "core/body/body_model.h"
+#include "core/diffusion/guidance.h"
+#include "core/diffusion/sampler.h"
 #include "core/geometry/mesh.h"
 #include "core/model/dynamic_encoder.h"
 #include "core/model/model_config.h"
@@ -96,8 +98,18 @@ struct ShapeModel {
   torch::Tensor Decode(const torch::Tensor& z);
 };
 
+// How a bundle's model samples when the caller does not say: the server, smd-client (through
+// GetModelInfo), smd generate and smd eval all read them from the bundle, nowhere else.
+// Stored in the bundle's metadata as "generation_defaults"; a bundle written before it
+// existed loads with the values below (DDIM-50, the paper's Table 1 scales).
+struct GenerationDefaults {
+  SamplerSpec sampler{SamplerKind::kDdim, 50};
+  GuidanceScales guidance{0.85f, 0.7f};
+};
+
 struct ModelBundle {
   StaeConfig config;
+  GenerationDefaults defaults;
   int diffusion_steps = 1000;
   double fps = 20;
   std::vector<std::string> action_names;

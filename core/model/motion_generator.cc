@@ -1,5 +1,7 @@
 #include "core/model/motion_generator.h"
 
+#include <algorithm>
+#include <cstring>
 #include <mutex>
 
 #include <ATen/CPUGeneratorImpl.h>
@@ -11,55 +13,127 @@
 #include "core/motion/clip_grounding.h"
 #include "core/motion/foot_locking.h"
 #include "core/util/status_macros.h"
+#include "core/util/torch_status.h"
 
 namespace smd {
+
+GenerateOptions DefaultGenerateOptions(const ModelBundle& bundle) {
+  GenerateOptions options;
+  options.sampler = bundle.defaults.sampler;
+  options.guidance = bundle.defaults.guidance;
+  return options;
+}
 
 MotionGenerator::MotionGenerator(ModelBundle* bundle)
     : bundle_(bundle), schedule_(*NoiseSchedule::Cosine(bundle->diffusion_steps)) {}
 
 absl::StatusOr<torch::Tensor> MotionGenerator::ShapeEmbedding(const Vertices& vertices) {
-  const int N = bundle_->body.num_vertices();
-  if (vertices.rows() != N) {
-    return absl::InvalidArgumentError(absl::StrCat("mesh: has ", vertices.rows(),
-                                                   " vertices; the model's body has ", N));
-  }
-  if (!vertices.allFinite()) {
-    return absl::InvalidArgumentError("mesh: has NaN or infinite coordinates");
-  }
-  torch::NoGradGuard no_grad;
-  const torch::Device device = bundle_->basis.device();
-  torch::Tensor v = torch::from_blob(const_cast<float*>(vertices.data()), {N, 3}, torch::kFloat32)
-                        .to(device);
-  torch::Tensor pelvis = bundle_->body.joint_regressor.to(device)[0].matmul(v);  // [3]
-  torch::Tensor coefficients = bundle_->basis.t().matmul(v - pelvis);          // [k, 3]
-  return bundle_->shape.Embed(coefficients.unsqueeze(0))[0];
+  SMD_ASSIGN_OR_RETURN(torch::Tensor z, ShapeEmbeddings({vertices}));
+  return z[0];
 }
 
 absl::StatusOr<torch::Tensor> MotionGenerator::TextEmbedding(const std::string& text) {
-  if (TokenizeCaption(text).empty()) {
-    return absl::InvalidArgumentError("text: is empty (no words)");
-  }
-  torch::NoGradGuard no_grad;
-  if (bundle_->external_text != nullptr) {
-    SMD_ASSIGN_OR_RETURN(torch::Tensor features, bundle_->external_text->Encode({text}));
-    return bundle_->dynamic->ProjectExternal(features)[0];
-  }
-  std::vector<int64_t> ids = bundle_->vocabulary.Encode(text, bundle_->config.text_max_tokens);
-  torch::Tensor tokens =
-      torch::tensor(ids, torch::kInt64).unsqueeze(0).to(bundle_->basis.device());
-  return bundle_->dynamic->EncodeTokens(tokens)[0];
+  SMD_ASSIGN_OR_RETURN(torch::Tensor z, TextEmbeddings({text}));
+  return z[0];
 }
 
 absl::StatusOr<torch::Tensor> MotionGenerator::ActionEmbedding(const std::string& action) {
-  SMD_ASSIGN_OR_RETURN(int id, FindAction(*bundle_, action));
-  torch::NoGradGuard no_grad;
-  torch::Tensor ids = torch::tensor({static_cast<int64_t>(id)}, torch::kInt64)
-                          .to(bundle_->basis.device());
-  return bundle_->dynamic->EncodeActions(ids)[0];
+  SMD_ASSIGN_OR_RETURN(torch::Tensor z, ActionEmbeddings({action}));
+  return z[0];
 }
 
-std::vector<torch::Tensor> GuidedPredictions(ModelBundle& bundle,
-                                             const std::vector<DenoiseItem>& items) {
+namespace {
+
+// "[b] " before a batched input's error, nothing for a single input (whose callers name it).
+std::string InputPrefix(size_t b, size_t count) { return count == 1 ? "" : absl::StrCat("[", b, "] "); }
+
+}  // namespace
+
+absl::StatusOr<torch::Tensor> MotionGenerator::ShapeEmbeddings(const std::vector<Vertices>& meshes) {
+  const int N = bundle_->body.num_vertices();
+  for (size_t b = 0; b < meshes.size(); ++b) {
+    if (meshes[b].rows() != N) {
+      return absl::InvalidArgumentError(absl::StrCat(InputPrefix(b, meshes.size()), "mesh: has ",
+                                                     meshes[b].rows(), " vertices; the model's body has ", N));
+    }
+    if (!meshes[b].allFinite()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(InputPrefix(b, meshes.size()), "mesh: has NaN or infinite coordinates"));
+    }
+  }
+  if (meshes.empty()) return absl::InvalidArgumentError("mesh: no meshes to embed");
+  torch::Tensor z;
+  SMD_RETURN_IF_ERROR(TorchCall("shape embedding", [&] {
+    torch::NoGradGuard no_grad;
+    const torch::Device device = bundle_->basis.device();
+    const int64_t B = static_cast<int64_t>(meshes.size());
+    torch::Tensor v = torch::empty({B, N, 3}, torch::kFloat32);
+    for (int64_t b = 0; b < B; ++b) {
+      std::memcpy(v[b].data_ptr<float>(), meshes[b].data(), sizeof(float) * 3 * N);
+    }
+    v = v.to(device);
+    // Each mesh centred on its regressed pelvis, as the training meshes were.
+    torch::Tensor pelvis = bundle_->body.joint_regressor.to(device)[0].matmul(v);  // [B, 3]
+    torch::Tensor coefficients = bundle_->basis.t().matmul(v - pelvis.unsqueeze(1));  // [B, k, 3]
+    z = bundle_->shape.Embed(coefficients);
+  }));
+  return z;
+}
+
+absl::StatusOr<torch::Tensor> MotionGenerator::TextEmbeddings(const std::vector<std::string>& texts) {
+  for (size_t b = 0; b < texts.size(); ++b) {
+    if (TokenizeCaption(texts[b]).empty()) {
+      return absl::InvalidArgumentError(absl::StrCat(InputPrefix(b, texts.size()), "text: is empty (no words)"));
+    }
+  }
+  if (texts.empty()) return absl::InvalidArgumentError("text: no texts to embed");
+  torch::NoGradGuard no_grad;
+  if (bundle_->external_text != nullptr) {
+    SMD_ASSIGN_OR_RETURN(torch::Tensor features, bundle_->external_text->Encode(texts));
+    torch::Tensor z;
+    SMD_RETURN_IF_ERROR(TorchCall("text embedding", [&] { z = bundle_->dynamic->ProjectExternal(features); }));
+    return z;
+  }
+  // Token rows padded with kPad (0) to the longest text; the encoder masks padding.
+  std::vector<std::vector<int64_t>> ids;
+  size_t longest = 1;
+  for (const std::string& text : texts) {
+    ids.push_back(bundle_->vocabulary.Encode(text, bundle_->config.text_max_tokens));
+    longest = std::max(longest, ids.back().size());
+  }
+  std::vector<int64_t> flat(texts.size() * longest, TextVocabulary::kPad);
+  for (size_t b = 0; b < ids.size(); ++b) std::copy(ids[b].begin(), ids[b].end(), flat.begin() + b * longest);
+  torch::Tensor z;
+  SMD_RETURN_IF_ERROR(TorchCall("text embedding", [&] {
+    torch::Tensor tokens = torch::tensor(flat, torch::kInt64)
+                               .view({static_cast<int64_t>(texts.size()), static_cast<int64_t>(longest)})
+                               .to(bundle_->basis.device());
+    z = bundle_->dynamic->EncodeTokens(tokens);
+  }));
+  return z;
+}
+
+absl::StatusOr<torch::Tensor> MotionGenerator::ActionEmbeddings(const std::vector<std::string>& actions) {
+  std::vector<int64_t> ids;
+  for (size_t b = 0; b < actions.size(); ++b) {
+    absl::StatusOr<int> id = FindAction(*bundle_, actions[b]);
+    if (!id.ok()) {
+      return absl::Status(id.status().code(), absl::StrCat(InputPrefix(b, actions.size()), id.status().message()));
+    }
+    ids.push_back(*id);
+  }
+  if (actions.empty()) return absl::InvalidArgumentError("action: no actions to embed");
+  torch::Tensor z;
+  SMD_RETURN_IF_ERROR(TorchCall("action embedding", [&] {
+    torch::NoGradGuard no_grad;
+    z = bundle_->dynamic->EncodeActions(torch::tensor(ids, torch::kInt64).to(bundle_->basis.device()));
+  }));
+  return z;
+}
+
+namespace {
+
+std::vector<torch::Tensor> GuidedPredictionsOrThrow(ModelBundle& bundle, const std::vector<DenoiseItem>& items) {
   torch::NoGradGuard no_grad;
   const torch::Device device = items.front().x_t.device();
   int64_t longest = 1;
@@ -109,6 +183,16 @@ std::vector<torch::Tensor> GuidedPredictions(ModelBundle& bundle,
   return result;
 }
 
+}  // namespace
+
+absl::StatusOr<std::vector<torch::Tensor>> GuidedPredictions(ModelBundle& bundle,
+                                                             const std::vector<DenoiseItem>& items) {
+  if (items.empty()) return absl::InvalidArgumentError("no items to denoise");
+  std::vector<torch::Tensor> result;
+  SMD_RETURN_IF_ERROR(TorchCall("denoising forward", [&] { result = GuidedPredictionsOrThrow(bundle, items); }));
+  return result;
+}
+
 absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dynamic,
                                                         const torch::Tensor& shape,
                                                         const GenerateOptions& options) {
@@ -128,19 +212,30 @@ absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dyn
   auto noise = [&] {
     return torch::randn({1, options.frames, rows, 3}, generator, torch::kFloat32)[0].to(device);
   };
-  SMD_ASSIGN_OR_RETURN(
-      torch::Tensor x,
-      SampleLoop(
-          plan, noise(),
-          [&](const at::Tensor& x_t, int t) -> absl::StatusOr<at::Tensor> {
-            return GuidedPredictions(*bundle_, {{x_t, t, dynamic, shape, options.guidance}})[0];
-          },
-          noise));
-  return DecodeSample(*bundle_, x);
+  // The noise draws and sampler updates are LibTorch calls too: whatever they throw is a
+  // Status here.
+  absl::StatusOr<torch::Tensor> x = absl::InternalError("sampling did not run");
+  SMD_RETURN_IF_ERROR(TorchCall("sampling", [&] {
+    x = SampleLoop(
+        plan, noise(),
+        [&](const at::Tensor& x_t, int t) -> absl::StatusOr<at::Tensor> {
+          SMD_ASSIGN_OR_RETURN(std::vector<torch::Tensor> x0_hat,
+                               GuidedPredictions(*bundle_, {{x_t, t, dynamic, shape, options.guidance}}));
+          return x0_hat[0];
+        },
+        noise);
+  }));
+  SMD_RETURN_IF_ERROR(x.status());
+  return DecodeSample(*bundle_, *x);
 }
 
-torch::Tensor DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n) {
-  return FromRootVelocity(bundle.normalizer.Denormalize(x_n));
+absl::StatusOr<torch::Tensor> DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n) {
+  torch::Tensor x0;
+  SMD_RETURN_IF_ERROR(TorchCall("decoding", [&] {
+    torch::NoGradGuard no_grad;
+    x0 = FromRootVelocity(bundle.normalizer.Denormalize(x_n));
+  }));
+  return x0;
 }
 
 torch::Tensor WorldVertices(const ModelBundle& bundle, const torch::Tensor& x0, int k_prime) {
@@ -219,8 +314,10 @@ MeshMotion ToMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0, int 
 
 namespace smd {
 
-absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0,
-                                              int k_prime) {
+namespace {
+
+absl::StatusOr<MeshMotion> FinishedMeshMotionOrThrow(const ModelBundle& bundle, const torch::Tensor& x0,
+                                                     int k_prime) {
   MeshMotion motion = ToMeshMotion(bundle, x0, k_prime);
   SMD_RETURN_IF_ERROR(GroundMeshMotion({}, &motion).status());
   absl::StatusOr<LegRig> legs = bundle.body.Legs();
@@ -232,6 +329,15 @@ absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const t
   }
   SMD_RETURN_IF_ERROR(LockPlantedFeet({}, *legs, &motion).status());
   ProjectOntoBasis(bundle, &motion);
+  return motion;
+}
+
+}  // namespace
+
+absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0,
+                                              int k_prime) {
+  absl::StatusOr<MeshMotion> motion = absl::InternalError("finishing did not run");
+  SMD_RETURN_IF_ERROR(TorchCall("finishing the motion", [&] { motion = FinishedMeshMotionOrThrow(bundle, x0, k_prime); }));
   return motion;
 }
 

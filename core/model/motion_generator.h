@@ -34,12 +34,15 @@
 
 namespace smd {
 
+// Callers start from DefaultGenerateOptions(bundle), so that sampler and guidance default
+// to the bundle's own (ModelBundle::defaults).
 struct GenerateOptions {
   int frames = 60;
   uint64_t seed = 0;
-  SamplerSpec sampler;  // default DDIM-50
+  SamplerSpec sampler;
   GuidanceScales guidance;
 };
+GenerateOptions DefaultGenerateOptions(const ModelBundle& bundle);
 
 // One motion's share of a batched denoising step: the server advances many requests, each
 // at its own timestep of its own sampler with its own conditions and guidance, in one
@@ -55,9 +58,10 @@ struct DenoiseItem {
 // The guided x0 prediction [F_i, k + 2, 3] of every item, from one STAE forward over all
 // their guidance rows (Eq. 15; rows of weight 0 skipped), padded to the longest item and
 // masked, so each result equals the item's prediction alone up to float rounding.
-// REQUIRES: items not empty, tensors on the bundle's device, valid guidance.
-std::vector<torch::Tensor> GuidedPredictions(ModelBundle& bundle,
-                                             const std::vector<DenoiseItem>& items);
+// REQUIRES: items not empty, valid guidance. Whatever LibTorch throws (a tensor of the
+// wrong shape or device, out of memory) comes back as a Status, never as an exception.
+absl::StatusOr<std::vector<torch::Tensor>> GuidedPredictions(ModelBundle& bundle,
+                                                             const std::vector<DenoiseItem>& items);
 
 class MotionGenerator {
  public:
@@ -72,6 +76,14 @@ class MotionGenerator {
   absl::StatusOr<torch::Tensor> TextEmbedding(const std::string& text);
   absl::StatusOr<torch::Tensor> ActionEmbedding(const std::string& action);
 
+  // The same embeddings for many inputs in one encoder call each (the server batches the
+  // requests that arrive together): [B, shape_dim] and [B, latent], row b for input b,
+  // equal to the single-input call up to float rounding. The first bad input fails the
+  // call, its message prefixed with "[b] ". REQUIRES: inputs not empty.
+  absl::StatusOr<torch::Tensor> ShapeEmbeddings(const std::vector<Vertices>& meshes);
+  absl::StatusOr<torch::Tensor> TextEmbeddings(const std::vector<std::string>& texts);
+  absl::StatusOr<torch::Tensor> ActionEmbeddings(const std::vector<std::string>& actions);
+
   // x0 [F, k + 2, 3], un-normalised, on the bundle's device. INVALID_ARGUMENT for frames
   // outside [1, max_frames], bad sampler steps or guidance.
   absl::StatusOr<torch::Tensor> Generate(const torch::Tensor& dynamic, const torch::Tensor& shape,
@@ -85,8 +97,9 @@ class MotionGenerator {
 };
 
 // The motion rows [..., F, k + 2, 3] (un-normalised, root translation as positions) of the
-// denoiser's normalised rows x_n: denormalised, root velocity integrated.
-torch::Tensor DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n);
+// denoiser's normalised rows x_n: denormalised, root velocity integrated. INTERNAL or
+// INVALID_ARGUMENT for what LibTorch throws (x_n of the wrong shape or device).
+absl::StatusOr<torch::Tensor> DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n);
 
 // World-space vertices [F, N, 3] of x0 [F, k + 2, 3]: V = R(root rotation) (U C) + root
 // translation, using the first `k_prime` coefficients (all if <= 0).
@@ -112,7 +125,8 @@ void ProjectOntoBasis(const ModelBundle& bundle, MeshMotion* motion);
 // The motion smd hands to users: ToMeshMotion, then planted feet put on the ground
 // (GroundMeshMotion) and held still by bending the legs (LockPlantedFeet; skipped, with a
 // warning, for a bundle without skinning weights), then ProjectOntoBasis. smd generate, smd eval and smd-server all
-// use it, so they return the same motion for the same x0.
+// use it, so they return the same motion for the same x0. What LibTorch throws on the way
+// comes back as a Status.
 absl::StatusOr<MeshMotion> FinishedMeshMotion(const ModelBundle& bundle, const torch::Tensor& x0,
                                               int k_prime = 0);
 

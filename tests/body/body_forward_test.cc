@@ -263,9 +263,12 @@ TEST(PoseVertices, MatchesForward) {
   EXPECT_FALSE(PoseVertices(tensors, beta, TPose(/*num_joints=*/24)).ok());
 }
 
-// Labelled GPU: skipped where no CUDA device is present.
+// CTest label "cuda" (tests/cuda_labels.cmake): skipped where no CUDA device is present.
 TEST(BodyForwardGpu, CudaMatchesCpu) {
-  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
+  if (!torch::cuda::is_available()) {
+    GTEST_SKIP() << "no CUDA device: this test compares the body forward on CUDA with the CPU "
+                    "(ctest -L cuda on a GPU machine)";
+  }
   const BodyModel body = MakeSyntheticBody();
   const BodyModelTensors cpu = MakeTensors(body);
   const BodyModelTensors gpu = MakeTensors(body, torch::kFloat32, torch::kCUDA);

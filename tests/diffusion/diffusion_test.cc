@@ -111,6 +111,86 @@ TEST(SampleLoop, DdimIsDeterministicDdpmIsNot) {
   EXPECT_FALSE(torch::equal(run(SamplerKind::kDdpm, 1), run(SamplerKind::kDdpm, 2)));
 }
 
+// alpha_bar(t) of the cosine schedule (Nichol & Dhariwal, s = 0.008), written out here
+// rather than taken from NoiseSchedule: exact wherever no beta was clipped before t, which
+// holds away from t = T.
+double CosineAlphaBar(int t, int T) {
+  auto f = [&](double u) {
+    const double c = std::cos((u / T + 0.008) / 1.008 * M_PI / 2);
+    return c * c;
+  };
+  return f(t) / f(0);
+}
+
+// Respaced DDPM, K = 10 of T = 1000, at step 3 (t = 700 -> 600): the update is the
+// posterior q(x_600 | x_700, x0) of the respaced chain plus its standard deviation times
+// the noise.
+TEST(SamplingPlan, RespacedDdpmAtAnIntermediateStepIsTheClosedFormPosterior) {
+  const int T = 1000, K = 10, i = 3;
+  SamplingPlan plan = *SamplingPlan::Create(*NoiseSchedule::Cosine(T), {SamplerKind::kDdpm, K});
+  ASSERT_EQ(plan.timestep(i), 700);
+  ASSERT_EQ(plan.timestep(i + 1), 600);
+  ASSERT_TRUE(plan.NeedsNoise(i));
+  const double ab = CosineAlphaBar(700, T), ab_prev = CosineAlphaBar(600, T);
+  const double alpha = ab / ab_prev, beta = 1 - alpha;  // the respaced step's beta
+  torch::manual_seed(11);
+  const torch::Tensor x0 = torch::randn({6, 3}, torch::kFloat64), xt = torch::randn({6, 3}, torch::kFloat64);
+  const torch::Tensor noise = torch::randn({6, 3}, torch::kFloat64);
+  const torch::Tensor mean =
+      std::sqrt(ab_prev) * beta / (1 - ab) * x0 + std::sqrt(alpha) * (1 - ab_prev) / (1 - ab) * xt;
+  const double variance = beta * (1 - ab_prev) / (1 - ab);
+  EXPECT_TRUE(torch::allclose(plan.Step(i, xt, x0, noise), mean + std::sqrt(variance) * noise, 1e-9, 1e-9));
+  EXPECT_NEAR(plan.PosteriorVariance(i), variance, 1e-12);
+  // The noise enters with exactly that standard deviation.
+  const torch::Tensor without = plan.Step(i, xt, x0, torch::zeros_like(noise));
+  EXPECT_TRUE(torch::allclose(plan.Step(i, xt, x0, noise) - without, std::sqrt(variance) * noise, 1e-9, 1e-9));
+}
+
+// DDIM (eta = 0), K = 20 of T = 1000, at step 5 (t = 750 -> 700): x_prev = sqrt(ab_prev) x0
+// + sqrt(1 - ab_prev) eps with eps = (x_t - sqrt(ab) x0) / sqrt(1 - ab); noise is ignored.
+TEST(SamplingPlan, DdimAtAnIntermediateStepIsTheClosedFormUpdate) {
+  const int T = 1000, K = 20, i = 5;
+  SamplingPlan plan = *SamplingPlan::Create(*NoiseSchedule::Cosine(T), {SamplerKind::kDdim, K});
+  ASSERT_EQ(plan.timestep(i), 750);
+  ASSERT_EQ(plan.timestep(i + 1), 700);
+  const double ab = CosineAlphaBar(750, T), ab_prev = CosineAlphaBar(700, T);
+  torch::manual_seed(12);
+  const torch::Tensor x0 = torch::randn({6, 3}, torch::kFloat64), xt = torch::randn({6, 3}, torch::kFloat64);
+  const torch::Tensor eps = (xt - std::sqrt(ab) * x0) / std::sqrt(1 - ab);
+  const torch::Tensor expected = std::sqrt(ab_prev) * x0 + std::sqrt(1 - ab_prev) * eps;
+  EXPECT_TRUE(torch::allclose(plan.Step(i, xt, x0, torch::Tensor()), expected, 1e-9, 1e-9));
+  EXPECT_TRUE(torch::allclose(plan.Step(i, xt, x0, torch::randn({6, 3}, torch::kFloat64)), expected, 1e-9, 1e-9))
+      << "DDIM used the noise it was given";
+}
+
+// A DDIM run asks for no noise at all: a noise source that fails the test and returns NaN
+// would show in the count and in the result. DDPM asks once per step but the last.
+TEST(SampleLoop, DdimNeverDrawsNoise) {
+  NoiseSchedule s = *NoiseSchedule::Cosine(1000);
+  auto denoise = [](const at::Tensor& x, int) -> absl::StatusOr<at::Tensor> { return 0.5 * x; };
+  for (SamplerSpec spec : {SamplerSpec{SamplerKind::kDdim, 1}, SamplerSpec{SamplerKind::kDdim, 37},
+                           SamplerSpec{SamplerKind::kDdim, 1000}}) {
+    SamplingPlan plan = *SamplingPlan::Create(s, spec);
+    int draws = 0;
+    absl::StatusOr<at::Tensor> out = SampleLoop(plan, torch::randn({8}, torch::kFloat64), denoise, [&] {
+      ++draws;
+      ADD_FAILURE() << "DDIM-" << spec.steps << " drew noise";
+      return torch::full({8}, std::nan(""), torch::kFloat64);
+    });
+    ASSERT_TRUE(out.ok());
+    EXPECT_EQ(draws, 0);
+    EXPECT_TRUE(torch::isfinite(*out).all().item<bool>());
+    for (int i = 0; i < plan.num_steps(); ++i) EXPECT_FALSE(plan.NeedsNoise(i));
+  }
+  SamplingPlan ddpm = *SamplingPlan::Create(s, {SamplerKind::kDdpm, 25});
+  int draws = 0;
+  ASSERT_TRUE(SampleLoop(ddpm, torch::randn({8}, torch::kFloat64), denoise, [&] {
+                ++draws;
+                return torch::randn({8}, torch::kFloat64);
+              }).ok());
+  EXPECT_EQ(draws, 24);
+}
+
 TEST(SamplerKind, Parses) {
   EXPECT_EQ(*ParseSamplerKind("ddpm"), SamplerKind::kDdpm);
   EXPECT_EQ(*ParseSamplerKind("ddim"), SamplerKind::kDdim);

@@ -169,7 +169,7 @@ TEST(MotionGenerator, GuidanceZeroIsUnconditionalAndOneZeroIsDynamicOnly) {
   torch::Tensor z_d = torch::randn({2, c.latent}), z_s = torch::randn({2, c.shape_dim});
   torch::Tensor mask = torch::ones({2, 7}, torch::kBool);
   auto guided = [&](GuidanceScales g) {
-    return torch::stack(GuidedPredictions(bundle, {{x[0], 37, z_d[0], z_s[0], g}, {x[1], 37, z_d[1], z_s[1], g}}));
+    return torch::stack(*GuidedPredictions(bundle, {{x[0], 37, z_d[0], z_s[0], g}, {x[1], 37, z_d[1], z_s[1], g}}));
   };
   auto direct = [&](bool keep_d, bool keep_s) {
     StaeInput in;
@@ -204,11 +204,11 @@ TEST(GuidedPredictions, EachItemOfAMixedBatchEqualsItsPredictionAlone) {
     items.push_back({torch::randn({frames[i], c.k + 2, 3}), 10 + 200 * i, torch::randn({c.latent}),
                      torch::randn({c.shape_dim}), guidance[i]});
   }
-  std::vector<torch::Tensor> batched = GuidedPredictions(bundle, items);
+  std::vector<torch::Tensor> batched = *GuidedPredictions(bundle, items);
   ASSERT_EQ(batched.size(), items.size());
   for (size_t i = 0; i < items.size(); ++i) {
     const DenoiseItem& it = items[i];
-    torch::Tensor alone = GuidedPredictions(bundle, {it})[0];
+    torch::Tensor alone = (*GuidedPredictions(bundle, {it}))[0];
     EXPECT_EQ(batched[i].sizes(), alone.sizes());
     EXPECT_LT((batched[i] - alone).abs().max().item<float>(), 1e-4f) << "item " << i;
   }
@@ -378,6 +378,81 @@ TEST(ModelBundle, CarriesTheSkinningWeightsThatFootLockingBends) {
   loaded = LoadModelBundle(path, torch::kCPU);
   ASSERT_TRUE(loaded.ok()) << loaded.status();
   EXPECT_EQ(loaded->body.Legs().status().code(), absl::StatusCode::kFailedPrecondition);
+}
+
+TEST(ModelBundle, CarriesItsGenerationDefaults) {
+  torch::manual_seed(6);
+  ModelBundle bundle = TinyBundle();
+  // What a bundle that never stored them loads with: DDIM-50, Table 1's scales.
+  EXPECT_EQ(bundle.defaults.sampler.kind, SamplerKind::kDdim);
+  EXPECT_EQ(bundle.defaults.sampler.steps, 50);
+  bundle.defaults.sampler = {SamplerKind::kDdpm, 40};
+  bundle.defaults.guidance = {1.25f, 0.5f};
+  absl::StatusOr<ModelBundle> loaded = SavedAndLoaded(bundle, "defaults.smdmodel");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_EQ(loaded->defaults.sampler.kind, SamplerKind::kDdpm);
+  EXPECT_EQ(loaded->defaults.sampler.steps, 40);
+  EXPECT_EQ(loaded->defaults.guidance.dynamic, 1.25f);
+  EXPECT_EQ(loaded->defaults.guidance.shape, 0.5f);
+  const GenerateOptions options = DefaultGenerateOptions(*loaded);
+  EXPECT_EQ(options.sampler.steps, 40);
+  EXPECT_EQ(options.guidance.dynamic, 1.25f);
+
+  // Defaults that cannot run are refused at load, naming the field.
+  bundle.defaults.sampler.steps = bundle.diffusion_steps + 1;
+  absl::StatusOr<ModelBundle> bad = SavedAndLoaded(bundle, "bad-defaults.smdmodel");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("generation_defaults.steps"), std::string::npos) << bad.status();
+  bundle.defaults.sampler.steps = 10;
+  bundle.defaults.guidance.shape = 11;
+  bad = SavedAndLoaded(bundle, "bad-guidance.smdmodel");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("guidance_shape"), std::string::npos) << bad.status();
+}
+
+TEST(MotionGenerator, BatchedEmbeddingsEqualSingleOnes) {
+  torch::manual_seed(7);
+  ModelBundle bundle = TinyBundle();
+  MotionGenerator generator(&bundle);
+  const Vertices a = bundle.body.TemplateMesh().vertices;
+  const Vertices b = a * 1.1f;
+  absl::StatusOr<torch::Tensor> shapes = generator.ShapeEmbeddings({a, b, a});
+  ASSERT_TRUE(shapes.ok()) << shapes.status();
+  ASSERT_EQ(shapes->size(0), 3);
+  EXPECT_TRUE(torch::allclose((*shapes)[0], *generator.ShapeEmbedding(a), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose((*shapes)[1], *generator.ShapeEmbedding(b), 1e-5, 1e-6));
+  EXPECT_FALSE(torch::allclose((*shapes)[0], (*shapes)[1]));
+
+  // Texts of different lengths are padded to the longest; padding changes nothing.
+  const std::vector<std::string> texts = {"a person runs", "a person walks forward a person runs", "walks"};
+  absl::StatusOr<torch::Tensor> z = generator.TextEmbeddings(texts);
+  ASSERT_TRUE(z.ok()) << z.status();
+  for (size_t i = 0; i < texts.size(); ++i) {
+    EXPECT_TRUE(torch::allclose((*z)[static_cast<int64_t>(i)], *generator.TextEmbedding(texts[i]), 1e-4, 1e-5))
+        << texts[i];
+  }
+  absl::StatusOr<torch::Tensor> actions = generator.ActionEmbeddings({"jump", "walk"});
+  ASSERT_TRUE(actions.ok());
+  EXPECT_TRUE(torch::allclose((*actions)[1], *generator.ActionEmbedding("walk")));
+
+  // A bad input fails the call and is named by its index.
+  absl::StatusOr<torch::Tensor> bad = generator.ActionEmbeddings({"walk", "moonwalk"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message().rfind("[1] ", 0), 0u) << bad.status();
+  EXPECT_FALSE(generator.TextEmbeddings({"walks", " "}).ok());
+  EXPECT_FALSE(generator.ShapeEmbeddings({a, Vertices(3, 3)}).ok());
+}
+
+TEST(GuidedPredictions, ReturnsAStatusInsteadOfThrowing) {
+  ModelBundle bundle = TinyBundle();
+  const StaeConfig& c = bundle.config;
+  // Rows of the wrong width: LibTorch throws inside the forward.
+  absl::StatusOr<std::vector<torch::Tensor>> bad =
+      GuidedPredictions(bundle, {{torch::randn({5, c.k + 7, 3}), 10, torch::randn({c.latent}),
+                                  torch::randn({c.shape_dim}), GuidanceScales{}}});
+  EXPECT_FALSE(bad.ok());
+  EXPECT_FALSE(GuidedPredictions(bundle, {}).ok());
+  EXPECT_FALSE(DecodeSample(bundle, torch::randn({5, c.k + 7, 3})).ok());
 }
 
 TEST(ModelBundle, DetectsCorruptionAndRejectsAnotherTopology) {

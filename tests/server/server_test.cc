@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -75,6 +76,11 @@ TEST(Server, ModelInfoDescribesTheLoadedBundle) {
   ASSERT_EQ(info.actions_size(), static_cast<int>(s->bundle.action_names.size()));
   EXPECT_EQ(info.actions(0), s->bundle.action_names[0]);
   EXPECT_EQ(info.max_queue(), 32);
+  // The defaults a request leaves unset are the bundle's own.
+  EXPECT_EQ(info.default_steps(), s->bundle.defaults.sampler.steps);
+  EXPECT_EQ(info.default_sampler() == v1::SAMPLER_DDPM, s->bundle.defaults.sampler.kind == SamplerKind::kDdpm);
+  EXPECT_FLOAT_EQ(info.default_guidance_dynamic(), s->bundle.defaults.guidance.dynamic);
+  EXPECT_FLOAT_EQ(info.default_guidance_shape(), s->bundle.defaults.guidance.shape);
 }
 
 TEST(Server, GeneratesAllOutputsInChunksThatDecodeWithTheBasis) {
@@ -218,6 +224,9 @@ TEST(Server, RefusesBadRequestsNamingTheField) {
       {"coefficient_count", [](auto* r) { r->set_coefficient_count(100000); }},
       {"outputs", [](auto* r) { r->clear_outputs(); }},
       {"fps", [](auto* r) { r->set_fps(33); }},
+      {"fps", [](auto* r) { r->set_fps(std::nanf("")); }},
+      {"request_id", [](auto* r) { r->set_request_id("two\nlines"); }},
+      {"text", [](auto* r) { r->set_text("zorblax quuxly"); }},
   };
   for (const Case& c : cases) {
     v1::GenerateMotionRequest r = WalkRequest(*s, 1);
@@ -256,16 +265,89 @@ TEST(Server, BodiesCanBeGivenAsShapeParameters) {
   EXPECT_GT(MaxDifference(by_vertices.vertices, by_tall.vertices), 0.01f);  // another body
 }
 
-TEST(Server, ShortDeadlineEndsWithDeadlineExceeded) {
+TEST(Server, ADeadlineTheQueueCannotMeetIsRefusedAtOnce) {
   Shared* s = Get();
+  ASSERT_TRUE(Call(*s->stub, WalkRequest(*s, 2, 8)).status.ok());  // the step time is measured
   v1::GenerateMotionRequest r = WalkRequest(*s, 3, 120);
   r.set_sampler(v1::SAMPLER_DDPM);
   r.set_steps(1000);
-  Result result = Call(*s->stub, r, std::chrono::milliseconds(300));
-  EXPECT_EQ(result.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  Result result = Call(*s->stub, r, std::chrono::milliseconds(2000));
+  EXPECT_EQ(result.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << result.status.error_message();
+  EXPECT_NE(result.status.error_message().find("past the deadline"), std::string::npos);
+  EXPECT_EQ(result.accepted, 0) << "refused before it was queued";
   // The server is still serving.
   Result after = Call(*s->stub, WalkRequest(*s, 4, 8));
   EXPECT_TRUE(after.status.ok()) << after.status.error_message();
+}
+
+// GenerateMotion with raw bytes as the request, through the generic stub: what a client
+// with a broken serializer, or none, sends. Returns the status; counts the responses.
+grpc::Status CallWithBytes(const std::shared_ptr<grpc::Channel>& channel, const std::string& bytes,
+                           int* responses) {
+  grpc::GenericStub stub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  grpc::CompletionQueue cq;
+  void* tag = nullptr;
+  bool ok = false;
+  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call =
+      stub.PrepareCall(&context, "/smd.v1.MotionService/GenerateMotion", &cq);
+  call->StartCall(reinterpret_cast<void*>(1));
+  cq.Next(&tag, &ok);
+  grpc::Slice slice(bytes);
+  grpc::ByteBuffer request(&slice, 1);
+  call->WriteLast(request, grpc::WriteOptions(), reinterpret_cast<void*>(2));
+  cq.Next(&tag, &ok);
+  for (*responses = 0;; ++*responses) {
+    grpc::ByteBuffer response;
+    call->Read(&response, reinterpret_cast<void*>(3));
+    if (!cq.Next(&tag, &ok) || !ok) break;
+  }
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(4));
+  cq.Next(&tag, &ok);
+  return status;
+}
+
+TEST(Server, RequestBytesThatDoNotParseAreInvalidArgument) {
+  Shared* s = Get();
+  std::string valid = WalkRequest(*s, 7, 8).SerializeAsString();
+  // Field 3 (text) once more, last wins, with bytes that are not UTF-8.
+  std::string bad_text = valid + std::string("\x1a\x02\xc3\x28", 4);
+  std::string truncated = valid.substr(0, valid.size() / 2);
+  for (const std::string& bytes : {std::string("\xff\xff\xff\xff garbage", 12), bad_text, truncated}) {
+    int responses = -1;
+    grpc::Status status = CallWithBytes(s->server.Channel(), bytes, &responses);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
+    EXPECT_EQ(status.error_message().rfind("request:", 0), 0u) << status.error_message();
+    EXPECT_EQ(responses, 0);
+  }
+  int responses = 0;
+  EXPECT_TRUE(CallWithBytes(s->server.Channel(), valid, &responses).ok()) << "the same path serves valid bytes";
+  EXPECT_GT(responses, 2);
+}
+
+TEST(Server, UnknownWordsAreNamedInWarningsOrRefused) {
+  Shared* s = Get();
+  v1::GenerateMotionRequest partly = WalkRequest(*s, 8, 8);
+  partly.set_text("a person walks forward zorblax");
+  Result served = Call(*s->stub, partly);
+  ASSERT_TRUE(served.status.ok()) << served.status.error_message();
+  ASSERT_FALSE(served.responses.empty());
+  const v1::Accepted& accepted = served.responses.front().accepted();
+  ASSERT_EQ(accepted.warnings_size(), 1);
+  EXPECT_NE(accepted.warnings(0).find("\"zorblax\""), std::string::npos) << accepted.warnings(0);
+
+  Result known = Call(*s->stub, WalkRequest(*s, 8, 8));
+  ASSERT_TRUE(known.status.ok());
+  EXPECT_EQ(known.responses.front().accepted().warnings_size(), 0);
+
+  v1::GenerateMotionRequest none = WalkRequest(*s, 8, 8);
+  none.set_text("zorblax quuxly");
+  Result refused = Call(*s->stub, none);
+  EXPECT_EQ(refused.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(refused.status.error_message().find("\"zorblax\", \"quuxly\""), std::string::npos)
+      << refused.status.error_message();
 }
 
 TEST(Server, CancelledCallFreesItsPlaceAndOthersStillFinish) {

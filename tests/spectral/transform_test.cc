@@ -107,9 +107,12 @@ void CheckTensorMatchesEigen(const SpectralBasis& basis, const FrameBatch& frame
 
 TEST_F(Transform, TensorMatchesEigenOnCpu) { CheckTensorMatchesEigen(basis_, frames_, torch::kCPU); }
 
-// Labelled Cuda: skipped where no GPU is present.
+// CTest label "cuda" (tests/cuda_labels.cmake): skipped where no CUDA device is present.
 TEST_F(Transform, TensorMatchesEigenOnCuda) {
-  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
+  if (!torch::cuda::is_available()) {
+    GTEST_SKIP() << "no CUDA device: this test compares the spectral transform on CUDA with "
+                    "Eigen's (ctest -L cuda on a GPU machine)";
+  }
   CheckTensorMatchesEigen(basis_, frames_, torch::kCUDA);
 }
 

@@ -9,6 +9,10 @@
 
 #include "absl/status/status.h"
 
+namespace smd {
+struct GenerateOptions;
+}  // namespace smd
+
 namespace smd::tools {
 
 // Where cached artefacts (spectral bases) live: $SMD_CACHE_DIR, else
@@ -17,6 +21,13 @@ std::string DefaultCacheDirectory();
 
 // Logs a failed command's status and sets the process exit code to 1; nothing if OK.
 void ReportStatus(const absl::Status& status, int* exit_code);
+
+// Applies smd generate's and smd eval's --sampler, --steps and --guidance-* over `options`
+// (which start as the bundle's defaults, DefaultGenerateOptions): an empty sampler, 0 steps
+// and a negative scale keep the default. INVALID_ARGUMENT naming the option for an unknown
+// sampler.
+absl::Status OverrideSampling(const std::string& sampler, int steps, float guidance_dynamic,
+                              float guidance_shape, GenerateOptions* options);
 
 void AddBasisCommand(CLI::App& app, int* exit_code);
 void AddDataCommand(CLI::App& app, int* exit_code);

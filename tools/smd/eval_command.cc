@@ -52,9 +52,10 @@ struct EvalArgs {
   int bodies = 20;
   int poses = 5;
   int frames = 60;
-  std::string sampler = "ddim";
-  int steps = 50;
-  float guidance_dynamic = 0.85f, guidance_shape = 0.7f;
+  // Empty, 0 and negative: the bundle's own defaults (ModelBundle::defaults).
+  std::string sampler;
+  int steps = 0;
+  float guidance_dynamic = -1, guidance_shape = -1;
   uint32_t seed = 1;
   std::vector<std::string> actions;  // empty: all of the model's
   std::string json;
@@ -124,11 +125,9 @@ absl::Status RunEval(const EvalArgs& args) {
   }
   SMD_ASSIGN_OR_RETURN(BodyModelTensors tensors, BodyModelTensors::Create(body, c10::Device(c10::kCPU)));
 
-  GenerateOptions options;
+  GenerateOptions options = DefaultGenerateOptions(bundle);
   options.frames = args.frames;
-  SMD_ASSIGN_OR_RETURN(options.sampler.kind, ParseSamplerKind(args.sampler));
-  options.sampler.steps = args.steps;
-  options.guidance = {args.guidance_dynamic, args.guidance_shape};
+  SMD_RETURN_IF_ERROR(OverrideSampling(args.sampler, args.steps, args.guidance_dynamic, args.guidance_shape, &options));
   MotionGenerator generator(&bundle);
   ShapeConsistencyMeter meter(&bundle.shape, bundle.basis);
   ShapeConsistencyMeter real_meter(&bundle.shape, bundle.basis);  // real motion, same bodies
@@ -193,8 +192,9 @@ absl::Status RunEval(const EvalArgs& args) {
   std::printf("model: %s\n", args.model.c_str());
   std::printf("sequences: %d (%d new bodies x %d poses, actions cycled), %s-%d, guidance %.2f/%.2f, "
               "%d frames, %.1f s per sequence\n",
-              args.sequences, args.bodies, args.poses, args.sampler.c_str(), args.steps,
-              args.guidance_dynamic, args.guidance_shape, args.frames, seconds / args.sequences);
+              args.sequences, args.bodies, args.poses, SamplerKindName(options.sampler.kind),
+              options.sampler.steps, options.guidance.dynamic, options.guidance.shape, args.frames,
+              seconds / args.sequences);
   std::printf("\nshape consistency (mm, mean +- std over vertices and frames):\n");
   std::printf("  within a sequence   %7.2f +- %.2f\n", sc.within_mm.mean, sc.within_mm.std);
   std::printf("  against the target  %7.2f +- %.2f\n", sc.target_mm.mean, sc.target_mm.std);
@@ -227,7 +227,7 @@ absl::Status RunEval(const EvalArgs& args) {
     nlohmann::json j;
     j["model"] = args.model;
     j["sequences"] = args.sequences;
-    j["sampler"] = absl::StrCat(args.sampler, "-", args.steps);
+    j["sampler"] = absl::StrCat(SamplerKindName(options.sampler.kind), "-", options.sampler.steps);
     j["frames"] = args.frames;
     j["seconds_per_sequence"] = seconds / args.sequences;
     j["shape_consistency_mm"] = {
@@ -261,10 +261,10 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--bodies", args->bodies, "distinct new bodies")->capture_default_str();
   cmd->add_option("--poses", args->poses, "target poses per body (first: T-pose)")->capture_default_str();
   cmd->add_option("--frames", args->frames, "frames per motion")->capture_default_str();
-  cmd->add_option("--sampler", args->sampler, "ddpm|ddim")->check(CLI::IsMember({"ddpm", "ddim"}))->capture_default_str();
-  cmd->add_option("--steps", args->steps, "denoising steps")->capture_default_str();
-  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d")->capture_default_str();
-  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s")->capture_default_str();
+  cmd->add_option("--sampler", args->sampler, "ddpm|ddim; default: the model's")->check(CLI::IsMember({"ddpm", "ddim"}));
+  cmd->add_option("--steps", args->steps, "denoising steps; default: the model's");
+  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d; default: the model's");
+  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s; default: the model's");
   cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
   cmd->add_option("--actions", args->actions, "only these actions (comma-separated); default all")
       ->delimiter(',');

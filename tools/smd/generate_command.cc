@@ -36,9 +36,10 @@ struct GenerateArgs {
   int frames = 60;
   double seconds = 0;
   uint64_t seed = 0;
-  std::string sampler = "ddim";
-  int steps = 50;
-  float guidance_dynamic = 0.85f, guidance_shape = 0.7f;
+  // Empty, 0 and negative: the bundle's own defaults (ModelBundle::defaults).
+  std::string sampler;
+  int steps = 0;
+  float guidance_dynamic = -1, guidance_shape = -1;
   int k_prime = 0;
   std::string out;
   std::string device = "cpu";
@@ -59,12 +60,10 @@ absl::Status RunGenerate(const GenerateArgs& args) {
     absl::Status topology = CheckBundleTopology(bundle, mesh);
     if (!topology.ok()) return absl::InvalidArgumentError(absl::StrCat(args.mesh, ": ", topology.message()));
   }
-  GenerateOptions options;
+  GenerateOptions options = DefaultGenerateOptions(bundle);
   options.frames = args.seconds > 0 ? static_cast<int>(std::lround(args.seconds * bundle.fps)) : args.frames;
   options.seed = args.seed;
-  SMD_ASSIGN_OR_RETURN(options.sampler.kind, ParseSamplerKind(args.sampler));
-  options.sampler.steps = args.steps;
-  options.guidance = {args.guidance_dynamic, args.guidance_shape};
+  SMD_RETURN_IF_ERROR(OverrideSampling(args.sampler, args.steps, args.guidance_dynamic, args.guidance_shape, &options));
 
   MotionGenerator generator(&bundle);
   const auto start = std::chrono::steady_clock::now();
@@ -88,13 +87,26 @@ absl::Status RunGenerate(const GenerateArgs& args) {
 
   SMD_RETURN_IF_ERROR(WriteMotion(motion, args.out));
   std::printf("generated %d frames at %.0f fps (%s-%d, guidance %.2f/%.2f, seed %llu) in %.2f s -> %s\n",
-              motion.num_frames(), motion.fps, args.sampler.c_str(), args.steps,
-              args.guidance_dynamic, args.guidance_shape,
+              motion.num_frames(), motion.fps, SamplerKindName(options.sampler.kind), options.sampler.steps,
+              options.guidance.dynamic, options.guidance.shape,
               static_cast<unsigned long long>(args.seed), seconds, args.out.c_str());
   return absl::OkStatus();
 }
 
 }  // namespace
+
+absl::Status OverrideSampling(const std::string& sampler, int steps, float guidance_dynamic,
+                              float guidance_shape, GenerateOptions* options) {
+  if (!sampler.empty()) {
+    absl::StatusOr<SamplerKind> kind = ParseSamplerKind(sampler);
+    if (!kind.ok()) return absl::InvalidArgumentError(absl::StrCat("--sampler: ", kind.status().message()));
+    options->sampler.kind = *kind;
+  }
+  if (steps != 0) options->sampler.steps = steps;
+  if (guidance_dynamic >= 0) options->guidance.dynamic = guidance_dynamic;
+  if (guidance_shape >= 0) options->guidance.shape = guidance_shape;
+  return absl::OkStatus();
+}
 
 void AddGenerateCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<GenerateArgs>();
@@ -106,10 +118,10 @@ void AddGenerateCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--frames", args->frames, "motion length in frames")->capture_default_str();
   cmd->add_option("--seconds", args->seconds, "motion length in seconds (overrides --frames)");
   cmd->add_option("--seed", args->seed, "seed: same inputs and seed, same motion")->capture_default_str();
-  cmd->add_option("--sampler", args->sampler, "ddpm|ddim")->check(CLI::IsMember({"ddpm", "ddim"}))->capture_default_str();
-  cmd->add_option("--steps", args->steps, "denoising steps (<= the model's T)")->capture_default_str();
-  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d, text/action guidance")->capture_default_str();
-  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s, shape guidance")->capture_default_str();
+  cmd->add_option("--sampler", args->sampler, "ddpm|ddim; default: the model's (ddim for the bundled one)")->check(CLI::IsMember({"ddpm", "ddim"}));
+  cmd->add_option("--steps", args->steps, "denoising steps (<= the model's T); default: the model's (50 for the bundled one)");
+  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d, text/action guidance; default: the model's (0.85)");
+  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s, shape guidance; default: the model's (0.7)");
   cmd->add_option("--k-prime", args->k_prime, "decode with only the first k' coefficients (level of detail)");
   cmd->add_option("--out", args->out, kMotionOutputHelp)->required();
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
