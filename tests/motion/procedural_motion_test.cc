@@ -287,7 +287,8 @@ TEST(ProceduralMotion, GaitBoundsHoldForRealCapture) {
   // The gait leg bounds above are no stricter than real people: every CMU walk and run of
   // both folders (bvh/ and bvh-mb/, testing::ListCmuClips) passes them on the legs. The
   // first and last 3 frames are left out (the clips blend in from their T-pose), and so
-  // is bvh/09_10, a damaged capture (see bvh_retarget_test.cc).
+  // is bvh/09_10, a damaged capture (see bvh_retarget_test.cc). Walks off level ground,
+  // measured from the BVH (below), are printed but not held to them.
   SMD_SHARED_FILE_OR_SKIP(tsv, "cmu-mocap/descriptions.tsv");
   SMD_SHARED_FILE_OR_SKIP(tsv_mb, "cmu-mocap/bvh-mb/descriptions.tsv");
   absl::StatusOr<std::vector<testing::CmuClip>> clips =
@@ -302,11 +303,20 @@ TEST(ProceduralMotion, GaitBoundsHoldForRealCapture) {
     mappings.push_back(*std::move(m));
   }
   std::map<std::string, int> checked;
+  int off_level = 0;
   for (const testing::CmuClip& c : *clips) {
     const std::string action = ActionLabelFromDescription(c.description);
     if ((action != "walk" && action != "run") || (c.folder == "bvh" && c.stem == "09_10")) continue;
     absl::StatusOr<BvhMotion> bvh = ReadBvh(c.path);
     ASSERT_TRUE(bvh.ok()) << bvh.status();
+    // The bounds are for gait on level ground, which is what the procedural walks and
+    // runs are. A performer who spends most of the clip above its floor
+    // (testing::MedianHeightAboveFloor, from the BVH: "walk on uneven terrain", stepping
+    // up onto and down from raised blocks) lifts and drops the knee by a block's height
+    // within a stride, which is not level gait; those clips are measured and printed,
+    // not held to the level-gait bounds.
+    const double above_floor = testing::MedianHeightAboveFloor(*bvh);
+    const bool level = above_floor < testing::kOffTheFloor;
     absl::StatusOr<const JointMapping*> mapping = ChooseJointMapping(mappings, *bvh, fx.body);
     ASSERT_TRUE(mapping.ok()) << c.path << ": " << mapping.status();
     RetargetOptions options;
@@ -322,14 +332,23 @@ TEST(ProceduralMotion, GaitBoundsHoldForRealCapture) {
     inner.root_translation = RowMatrixXf(clip->root_translation.middleRows(trim, n));
     inner.joint_rotations = RowMatrixXf(clip->joint_rotations.middleRows(trim, n));
     const SmoothnessReport legs = MeasureSmoothness(inner, kLegJoints);
-    std::printf("%s/%s (%s): legs step %.3f accel %.3f\n", c.folder.c_str(), c.stem.c_str(),
-                action.c_str(), legs.max_step, legs.max_accel);
+    std::printf("%s/%s (%s): legs step %.3f accel %.3f; %.3f hip heights above the floor%s\n",
+                c.folder.c_str(), c.stem.c_str(), action.c_str(), legs.max_step, legs.max_accel,
+                above_floor, level ? "" : " (not level ground: bounds not applied)");
+    if (!level) {
+      ++off_level;
+      continue;
+    }
     EXPECT_LT(legs.max_step, kMaxGaitLegStep) << c.path;
     EXPECT_LT(legs.max_accel, kMaxGaitLegAccel) << c.path;
     ++checked[c.folder];
   }
   EXPECT_GE(checked["bvh"], 35);
   EXPECT_GE(checked["bvh-mb"], 5);
+  // Only the uneven-terrain walks are off level ground (03_01-03_02 in bvh/, 03_01-03_04
+  // in bvh-mb/: 0.136-0.223 hip heights above their floor; every other walk and run
+  // 0.018-0.085): a measure that exempted more would no longer test the bounds.
+  EXPECT_LE(off_level, 6);
 }
 
 TEST(ProceduralMotion, GaitsOnManySeeds) {
