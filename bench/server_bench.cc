@@ -12,6 +12,7 @@
 // samples/s is compared with.
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <mutex>
 #include <string>
@@ -138,7 +139,9 @@ double OfflineSamplesPerSecond(const std::string& model, const v1::GenerateMotio
       for (int b = 0; b < motions; ++b) items.push_back({x[b], plan.timestep(i), z_d, z_s, {0.85f, 0.7f}});
       x = plan.Step(i, x, torch::stack(*GuidedPredictions(bundle, items)), torch::Tensor());
     }
-    for (int b = 0; b < motions; ++b) benchmark::DoNotOptimize(*DecodeSample(bundle, x[b]));
+    for (int b = 0; b < motions; ++b) {
+      if (!DecodeSample(bundle, x[b]).ok()) std::abort();
+    }
   };
   run();  // warm-up
   const Clock::time_point start = Clock::now();

@@ -149,16 +149,22 @@ torch::Tensor Expected(const GenerationJob& job) {
   return x;
 }
 
+// Holds the denoiser's forwards and submits `held`; returns once its first forward waits,
+// so that what the test submits next queues behind it.
+void StartHeld(Scheduler& scheduler, ScriptedDenoiser& denoiser, Tracked& held) {
+  denoiser.Hold();
+  ASSERT_TRUE(scheduler.Submit(held.job).ok());
+  denoiser.WaitUntilHeld();
+}
+
 TEST(Scheduler, AFailingRowFailsOnlyItsRequest) {
   for (float poison : {kFailingRow, kThrowingRow}) {
     ScriptedDenoiser denoiser;
     Scheduler scheduler(&denoiser, {.max_rows = 48, .max_queue = 8});
     // The first job is held in its first forward, so that the others queue and then all
     // share the next one.
-    denoiser.Hold();
     auto first = MakeJob(1);
-    ASSERT_TRUE(scheduler.Submit(first->job).ok());
-    denoiser.WaitUntilHeld();
+    StartHeld(scheduler, denoiser, *first);
     auto good = MakeJob(2, 3, {1, 0}, SamplerKind::kDdpm);
     auto bad = MakeJob(poison);
     auto other = MakeJob(3, 4, {0.85f, 0.7f});
@@ -190,10 +196,8 @@ TEST(Scheduler, AFailingRowFailsOnlyItsRequest) {
 TEST(Scheduler, AThrowingCallbackEndsOnlyItsOwnRequest) {
   ScriptedDenoiser denoiser;
   Scheduler scheduler(&denoiser, {.max_rows = 48, .max_queue = 8});
-  denoiser.Hold();
   auto first = MakeJob(1);
-  ASSERT_TRUE(scheduler.Submit(first->job).ok());
-  denoiser.WaitUntilHeld();
+  StartHeld(scheduler, denoiser, *first);
   auto throwing = MakeJob(2);
   throwing->job->on_progress = [](int, int, const torch::Tensor&) { throw std::runtime_error("client bug"); };
   ASSERT_TRUE(scheduler.Submit(throwing->job).ok());
@@ -207,10 +211,8 @@ TEST(Scheduler, CancellingAQueuedRequestFreesItsPlaceAtOnce) {
   ScriptedDenoiser denoiser;
   // One 3-row job at a time, one waiting.
   Scheduler scheduler(&denoiser, {.max_rows = 3, .max_queue = 1});
-  denoiser.Hold();
   auto running = MakeJob(1, 5, {0.85f, 0.7f});
-  ASSERT_TRUE(scheduler.Submit(running->job).ok());
-  denoiser.WaitUntilHeld();
+  StartHeld(scheduler, denoiser, *running);
   auto queued = MakeJob(2, 7, {0.85f, 0.7f});
   ASSERT_EQ(*scheduler.Submit(queued->job), 0);
   auto refused = MakeJob(3, 5, {0.85f, 0.7f});
@@ -238,10 +240,8 @@ TEST(Scheduler, CancellingAQueuedRequestFreesItsPlaceAtOnce) {
 TEST(Scheduler, CancellingARunningRequestEndsItBeforeTheNextForward) {
   ScriptedDenoiser denoiser;
   Scheduler scheduler(&denoiser, {.max_rows = 48, .max_queue = 8});
-  denoiser.Hold();
   auto running = MakeJob(1, 50);
-  ASSERT_TRUE(scheduler.Submit(running->job).ok());
-  denoiser.WaitUntilHeld();
+  StartHeld(scheduler, denoiser, *running);
   scheduler.Cancel(running->job);
   EXPECT_FALSE(running->done.HasBeenNotified()) << "an active job ends on the scheduler's thread";
   denoiser.Release();
@@ -252,11 +252,9 @@ TEST(Scheduler, CancellingARunningRequestEndsItBeforeTheNextForward) {
 TEST(Scheduler, DeadlinesEndQueuedAndRunningRequests) {
   ScriptedDenoiser denoiser;
   Scheduler scheduler(&denoiser, {.max_rows = 3, .max_queue = 8});
-  denoiser.Hold();
   auto running = MakeJob(1, 20, {0.85f, 0.7f});
   running->job->deadline = Clock::now() + milliseconds(200);
-  ASSERT_TRUE(scheduler.Submit(running->job).ok());
-  denoiser.WaitUntilHeld();
+  StartHeld(scheduler, denoiser, *running);
   auto queued = MakeJob(2, 5, {0.85f, 0.7f});
   queued->job->deadline = Clock::now() + milliseconds(100);
   ASSERT_TRUE(scheduler.Submit(queued->job).ok());
@@ -276,10 +274,8 @@ TEST(Scheduler, DeadlinesEndQueuedAndRunningRequests) {
 TEST(Scheduler, AdmitsInOrderWithinTheRowLimit) {
   ScriptedDenoiser denoiser;
   Scheduler scheduler(&denoiser, {.max_rows = 4, .max_queue = 16});
-  denoiser.Hold();
   auto first = MakeJob(1, 2, {0.85f, 0.7f});  // 3 rows
-  ASSERT_TRUE(scheduler.Submit(first->job).ok());
-  denoiser.WaitUntilHeld();
+  StartHeld(scheduler, denoiser, *first);
   // 3 rows, 1 row, 2 rows, 3 rows: the 1-row job fits beside the first job, but admission
   // is in order, so it waits behind the 3-row job ahead of it.
   std::vector<std::unique_ptr<Tracked>> jobs;
@@ -315,10 +311,8 @@ TEST(Scheduler, AdmitsInOrderWithinTheRowLimit) {
 TEST(Scheduler, EstimatesCountRowsNotRequests) {
   ScriptedDenoiser denoiser;
   Scheduler scheduler(&denoiser, {.max_rows = 4, .max_queue = 16});
-  denoiser.Hold();
   auto running = MakeJob(1, 10, {0.85f, 0.7f});  // 3 of the 4 rows, 10 steps
-  ASSERT_TRUE(scheduler.Submit(running->job).ok());
-  denoiser.WaitUntilHeld();
+  StartHeld(scheduler, denoiser, *running);
 
   // A 1-row job fits beside it and starts at once; a 3-row job waits for its 10 steps.
   auto narrow = MakeJob(2, 5, {1, 0});
