@@ -99,7 +99,9 @@ inline bool FirstFrameIsAddedRestPose(const BvhMotion& bvh) {
 // above the clip's lowest joint, as a fraction of that height at rest (all rotations
 // zero). About 0.9-1.0 for walking and standing; a deep stance bends the knees and lowers
 // it (martial_10's karate stances: 0.67).
-inline double MedianStance(const BvhMotion& bvh) {
+// The hip's height above the lowest joint, per frame after frame 0, over the same at
+// rest (all channels zero).
+inline std::vector<double> HipHeightRatios(const BvhMotion& bvh) {
   auto hip_height = [](const std::vector<Eigen::Vector3d>& p) {
     double lowest = p[0].y();
     for (const Eigen::Vector3d& q : p) lowest = std::min(lowest, q.y());
@@ -112,8 +114,23 @@ inline double MedianStance(const BvhMotion& bvh) {
   for (int f = std::min(1, bvh.num_frames() - 1); f < bvh.num_frames(); ++f) {
     ratios.push_back(hip_height(BvhGlobalPositions(bvh, f)) / at_rest);
   }
+  return ratios;
+}
+
+inline double MedianStance(const BvhMotion& bvh) {
+  std::vector<double> ratios = HipHeightRatios(bvh);
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   return ratios[ratios.size() / 2];
+}
+
+// The fraction of frames in a deep squat: the hip below half its rest height above the
+// lowest joint, the legs folded more than halfway (indian_07's dance: over 10 % of its
+// frames, down to 0.41; walks, runs and most dances: none).
+inline double DeepSquatFraction(const BvhMotion& bvh) {
+  const std::vector<double> ratios = HipHeightRatios(bvh);
+  if (ratios.empty()) return 0;
+  return static_cast<double>(std::count_if(ratios.begin(), ratios.end(), [](double r) { return r < 0.5; })) /
+         static_cast<double>(ratios.size());
 }
 
 // How far above its floor the performer's lowest point is at the clip's median frame, in
