@@ -1,5 +1,10 @@
 #include "core/util/json_fields.h"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 
@@ -11,9 +16,23 @@ absl::Status ReadNumber(const nlohmann::json& value, const std::string& path, T*
   if (!value.is_number()) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": expected a number"));
   }
+  // Out of the field's range is refused, not wrapped or turned into infinity: a config
+  // must mean what it says, and write back the same (found by the train_config fuzzer:
+  // a weight of 1.7e110 became inf, which JSON cannot hold).
   if constexpr (std::is_integral_v<T>) {
     if (!value.is_number_integer()) {
       return absl::InvalidArgumentError(absl::StrCat(path, ": expected an integer"));
+    }
+    const bool fits = value.is_number_unsigned()
+                          ? value.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<T>::max())
+                          : value.get<int64_t>() >= static_cast<int64_t>(std::numeric_limits<T>::min()) &&
+                                (std::is_unsigned_v<T> ||
+                                 value.get<int64_t>() <= static_cast<int64_t>(std::numeric_limits<T>::max()));
+    if (!fits) return absl::InvalidArgumentError(absl::StrCat(path, ": ", value.dump(), " is out of range"));
+  } else {
+    const double d = value.get<double>();
+    if (!std::isfinite(d) || std::abs(d) > static_cast<double>(std::numeric_limits<T>::max())) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": ", value.dump(), " is out of range"));
     }
   }
   *out = value.get<T>();
