@@ -6,7 +6,8 @@
 #   scripts/fuzz.sh                          # every target, 30 s each
 #   SMD_FUZZ_SECONDS=300 scripts/fuzz.sh obj bvh   # some targets, longer
 #
-# Environment: SMD_FUZZ_BUILD_DIR (build-fuzz), SMD_FUZZ_SECONDS (30), SMD_FUZZ_PARALLEL
+# Environment: SMD_FUZZ_BUILD_DIR (build-fuzz), SMD_FUZZ_SECONDS (30), SMD_FUZZ_SEED (1; 0:
+# random), SMD_FUZZ_PARALLEL
 # (targets at a time; nproc), SMD_JOBS (compile jobs; nproc), SMD_SHARED_DATA.
 # Each target starts from fuzz/corpus/<target>/ (committed seeds), the seeds make_seeds
 # writes, the inputs earlier runs kept in $SMD_FUZZ_BUILD_DIR/corpus/<target>/ and, where
@@ -67,7 +68,9 @@ run_target() {
   mkdir -p "$work"
   [ -d "fuzz/corpus/$t" ] && dirs+=("fuzz/corpus/$t")
   [ -d "$seeds/$t" ] && dirs+=("$seeds/$t")
-  "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+  # A fixed seed (SMD_FUZZ_SEED, default 1): from the same corpus CI walks the same inputs,
+  # so a finding reproduces and CI does not pass or fail by luck; SMD_FUZZ_SEED=0 draws one.
+  "$exe" -seed="${SMD_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$fuzz_dir/findings/$t-" "${dirs[@]}" >"$log" 2>&1 || rc=$?
   local runs
   runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)"
