@@ -99,17 +99,13 @@ absl::Status CheckTextWords(const std::string& text, const ModelBundle& bundle, 
   if (words.empty()) return Invalid("text", "has no words");
   if (bundle.external_text != nullptr) return absl::OkStatus();
   const int max_tokens = bundle.config.text_max_tokens;
-  std::vector<std::string> unknown;
-  for (size_t i = 0; i < words.size() && static_cast<int>(i) < max_tokens; ++i) {
-    if (bundle.vocabulary.Encode(words[i], 1).front() == TextVocabulary::kUnknown &&
-        std::find(unknown.begin(), unknown.end(), words[i]) == unknown.end()) {
-      unknown.push_back(words[i]);
-    }
-  }
   const size_t read = std::min(words.size(), static_cast<size_t>(max_tokens));
+  std::vector<std::string> unknown;  // distinct, in order
   size_t unknown_read = 0;
   for (size_t i = 0; i < read; ++i) {
-    unknown_read += std::find(unknown.begin(), unknown.end(), words[i]) != unknown.end();
+    if (bundle.vocabulary.Encode(words[i], 1).front() != TextVocabulary::kUnknown) continue;
+    ++unknown_read;
+    if (std::find(unknown.begin(), unknown.end(), words[i]) == unknown.end()) unknown.push_back(words[i]);
   }
   if (unknown_read == read) {
     return Invalid("text", absl::StrCat("no word is known to the model: ", QuotedList(unknown),
