@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
@@ -91,6 +92,35 @@ inline Result Call(v1::MotionService::Stub& stub, const v1::GenerateMotionReques
   r.frames = expected_first;
   r.status = reader->Finish();
   return r;
+}
+
+// GenerateMotion with raw bytes as the request, through the generic stub: what a client
+// with a broken serializer, or none, sends. Returns the status; counts the responses.
+inline grpc::Status CallWithBytes(const std::shared_ptr<grpc::Channel>& channel, const std::string& bytes,
+                           int* responses) {
+  grpc::GenericStub stub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  grpc::CompletionQueue cq;
+  void* tag = nullptr;
+  bool ok = false;
+  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call =
+      stub.PrepareCall(&context, "/smd.v1.MotionService/GenerateMotion", &cq);
+  call->StartCall(reinterpret_cast<void*>(1));
+  cq.Next(&tag, &ok);
+  grpc::Slice slice(bytes);
+  grpc::ByteBuffer request(&slice, 1);
+  call->WriteLast(request, grpc::WriteOptions(), reinterpret_cast<void*>(2));
+  cq.Next(&tag, &ok);
+  for (*responses = 0;; ++*responses) {
+    grpc::ByteBuffer response;
+    call->Read(&response, reinterpret_cast<void*>(3));
+    if (!cq.Next(&tag, &ok) || !ok) break;
+  }
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(4));
+  cq.Next(&tag, &ok);
+  return status;
 }
 
 }  // namespace smd::testing

@@ -12,7 +12,6 @@
 #include <thread>
 #include <vector>
 
-#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -280,35 +279,6 @@ TEST(Server, ADeadlineTheQueueCannotMeetIsRefusedAtOnce) {
   EXPECT_TRUE(after.status.ok()) << after.status.error_message();
 }
 
-// GenerateMotion with raw bytes as the request, through the generic stub: what a client
-// with a broken serializer, or none, sends. Returns the status; counts the responses.
-grpc::Status CallWithBytes(const std::shared_ptr<grpc::Channel>& channel, const std::string& bytes,
-                           int* responses) {
-  grpc::GenericStub stub(channel);
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  grpc::CompletionQueue cq;
-  void* tag = nullptr;
-  bool ok = false;
-  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call =
-      stub.PrepareCall(&context, "/smd.v1.MotionService/GenerateMotion", &cq);
-  call->StartCall(reinterpret_cast<void*>(1));
-  cq.Next(&tag, &ok);
-  grpc::Slice slice(bytes);
-  grpc::ByteBuffer request(&slice, 1);
-  call->WriteLast(request, grpc::WriteOptions(), reinterpret_cast<void*>(2));
-  cq.Next(&tag, &ok);
-  for (*responses = 0;; ++*responses) {
-    grpc::ByteBuffer response;
-    call->Read(&response, reinterpret_cast<void*>(3));
-    if (!cq.Next(&tag, &ok) || !ok) break;
-  }
-  grpc::Status status;
-  call->Finish(&status, reinterpret_cast<void*>(4));
-  cq.Next(&tag, &ok);
-  return status;
-}
-
 TEST(Server, RequestBytesThatDoNotParseAreInvalidArgument) {
   Shared* s = Get();
   std::string valid = WalkRequest(*s, 7, 8).SerializeAsString();
@@ -317,13 +287,13 @@ TEST(Server, RequestBytesThatDoNotParseAreInvalidArgument) {
   std::string truncated = valid.substr(0, valid.size() / 2);
   for (const std::string& bytes : {std::string("\xff\xff\xff\xff garbage", 12), bad_text, truncated}) {
     int responses = -1;
-    grpc::Status status = CallWithBytes(s->server.Channel(), bytes, &responses);
+    grpc::Status status = testing::CallWithBytes(s->server.Channel(), bytes, &responses);
     EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << status.error_message();
     EXPECT_EQ(status.error_message().rfind("request:", 0), 0u) << status.error_message();
     EXPECT_EQ(responses, 0);
   }
   int responses = 0;
-  EXPECT_TRUE(CallWithBytes(s->server.Channel(), valid, &responses).ok()) << "the same path serves valid bytes";
+  EXPECT_TRUE(testing::CallWithBytes(s->server.Channel(), valid, &responses).ok()) << "the same path serves valid bytes";
   EXPECT_GT(responses, 2);
 }
 

@@ -23,7 +23,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <future>
 #include <limits>
 #include <map>
 #include <memory>
@@ -34,7 +33,6 @@
 #include <thread>
 #include <vector>
 
-#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
@@ -200,7 +198,6 @@ struct BodyChoice {
 struct Traffic {
   std::shared_ptr<grpc::Channel> channel;
   std::unique_ptr<v1::MotionService::Stub> stub;
-  std::unique_ptr<grpc::GenericStub> generic;
   v1::ModelInfo info;
   std::string template_vertices;  // packed float32
   std::vector<BodyChoice> bodies;
@@ -363,19 +360,6 @@ grpc::Status RunGenerate(v1::MotionService::Stub& stub, const v1::GenerateMotion
   return status;
 }
 
-// GenerateMotion with `bytes` as the request message, through the generic stub (the
-// server-streaming method called as unary: no response message is expected).
-grpc::Status RunRawBytes(grpc::GenericStub& generic, const std::string& bytes) {
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(kSafetyDeadline));
-  grpc::Slice slice(bytes);
-  grpc::ByteBuffer request(&slice, 1), response;
-  std::promise<grpc::Status> result;
-  generic.UnaryCall(&context, "/smd.v1.MotionService/GenerateMotion", grpc::StubOptions(), &request, &response,
-                    [&](grpc::Status s) { result.set_value(std::move(s)); });
-  return result.get_future().get();
-}
-
 // One client thread's calls for one phase, until `until` (or the call bound).
 void ClientLoop(const Traffic& t, int thread, int phase, Clock::time_point until, Tally* tally) {
   std::mt19937_64 rng(kTrafficSeed * 1000003 + static_cast<uint64_t>(phase) * 1009 + static_cast<uint64_t>(thread));
@@ -434,7 +418,8 @@ void ClientLoop(const Traffic& t, int thread, int phase, Clock::time_point until
       }
       case CallKind::kUnparseable: {
         const std::string bytes = UnparseableBytes(t, rng, &variant);
-        const grpc::Status st = RunRawBytes(*t.generic, bytes);
+        int responses = 0;
+        const grpc::Status st = testing::CallWithBytes(t.channel, bytes, &responses);
         if (st.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
           std::lock_guard<std::mutex> lock(tally->mu);
           ++tally->safety_deadline_hits;
@@ -498,7 +483,6 @@ TEST(Soak, MixedTrafficKeepsTheServerServingAndBounded) {
   Traffic t;
   t.channel = server.Channel();
   t.stub = v1::MotionService::NewStub(t.channel);
-  t.generic = std::make_unique<grpc::GenericStub>(t.channel);
   {
     grpc::ClientContext context;
     ASSERT_TRUE(t.stub->GetModelInfo(&context, {}, &t.info).ok());
