@@ -26,6 +26,7 @@ add_library(smd_fuzz_parsers OBJECT
   ${SMD_ROOT}/core/util/byte_io.cc
   ${SMD_ROOT}/core/util/json_fields.cc
   ${SMD_ROOT}/core/util/npz.cc
+  ${SMD_ROOT}/core/util/array_file.cc
   ${SMD_FUZZ_UTIL_INTERNAL}
   ${SMD_ROOT}/core/geometry/mesh.cc
   ${SMD_ROOT}/core/geometry/obj_io.cc

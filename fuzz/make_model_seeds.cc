@@ -3,7 +3,7 @@
 //   build-fuzz/fuzz/make_model_seeds OUT_DIR
 //
 // model_bundle: a tiny untrained bundle and shape model on the synthetic 162-vertex test
-// body (tests/testing/synthetic_body.h), as torch payloads behind the fuzzer's mode byte
+// body (tests/testing/synthetic_body.h), as payloads and whole files behind the fuzzer's mode byte
 // (model_bundle_fuzzer.cc). generate_request: GenerateMotionRequest bytes of the kinds
 // clients send (a body by shape parameters, text or action, seconds or frames, outputs).
 #include <cstdio>

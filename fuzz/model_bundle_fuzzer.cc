@@ -1,20 +1,16 @@
 // Fuzzes the model files' loaders (core/model/model_bundle.h: LoadModelBundle for
-// .smdmodel, LoadShapeModel for .smdshape; core/model/archive_file.h underneath) with
-// LibTorch's archive reader in between. Input byte 0: bit 0 set = the rest is the torch
-// archive payload, wrapped here in a correct header (magic, version, size) and CRC-32 so
-// that mutations reach LibTorch's reader and smd's consistency checks; clear = the rest is
-// the whole file, header and checksum included. Bit 1 picks the shape model. Loaders take
-// a path, so each input is written to a temporary file first.
+// .smdmodel, LoadShapeModel for .smdshape; core/util/array_file.h and the .npy parser
+// underneath, core/model/module_arrays.h above). Input byte 0: bit 0 set = the rest is the
+// payload (the array count and the arrays), wrapped here in a correct header (magic, version,
+// size) and CRC-32 so that mutations reach the arrays and smd's consistency checks; clear =
+// the rest is the whole file, header and checksum included. Bit 1 picks the shape model.
+// Loaders take a path, so each input is written to a temporary file first.
 //
 // A bundle that loads must hold together: its template mesh passes CheckBundleTopology.
 //
-// The payload mode is off unless SMD_FUZZ_TORCH_PAYLOAD=1: it fuzzes LibTorch's archive
-// reader, which is not robust to crafted archives. Within seconds it finds a SEGV in
-// torch::jit::ScriptTypeParser::parseClassConstant (LibTorch 1.13) on a mutated type
-// declaration under archive/code/ (input: fuzz/known/), which smd cannot catch or fix;
-// the outer CRC-32 keeps accidental corruption away from it, so a bundle must come from a
-// trusted source (as any TorchScript archive must). Without the variable, payload inputs
-// are taken as whole files too, so the checks of the smd wrapper are what is fuzzed.
+// Not reached in practice: a bundle's external text encoder (config external_text_dim > 0),
+// a TorchScript program that LibTorch compiles. The seeds carry none, and a program from a
+// crafted file is code from an untrusted source whatever its parser does.
 #include <cstdlib>
 
 #include <unistd.h>
@@ -54,11 +50,7 @@ std::string Wrapped(absl::string_view magic, uint32_t version, absl::string_view
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
-  static const bool torch_payload = [] {
-    const char* v = std::getenv("SMD_FUZZ_TORCH_PAYLOAD");
-    return v != nullptr && std::string(v) == "1";
-  }();
-  const bool wrap = torch_payload && (data[0] & 1);
+  const bool wrap = data[0] & 1;
   const bool shape = data[0] & 2;
   const absl::string_view rest = smd::fuzz::AsText(data + 1, size - 1);
   const std::string bytes =

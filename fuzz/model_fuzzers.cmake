@@ -15,7 +15,7 @@ add_custom_command(
   COMMENT "protoc smd/v1/smd.proto (fuzz)")
 add_library(smd_fuzz_model OBJECT
   ${SMD_ROOT}/core/model/model_bundle.cc
-  ${SMD_ROOT}/core/model/archive_file.cc
+  ${SMD_ROOT}/core/model/module_arrays.cc
   ${SMD_ROOT}/core/model/dynamic_encoder.cc
   ${SMD_ROOT}/core/model/normalizer.cc
   ${SMD_ROOT}/core/model/shape_autoencoder.cc

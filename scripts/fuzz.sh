@@ -54,11 +54,10 @@ if [ -d "$shared/cmu-mocap" ]; then
   done
 fi
 
-# Every sanitizer report aborts, so it is a finding the run keeps. The leak check stays on;
-# fuzz/lsan.supp suppresses only a leak inside LibTorch's own archive reader (see there).
+# Every sanitizer report aborts, so it is a finding the run keeps. The leak check stays on,
+# with no suppressions.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/fuzz/lsan.supp:print_suppressions=0}"
 
 # One target: fuzz for $seconds from every corpus directory it has; writes its log and a
 # one-line result.

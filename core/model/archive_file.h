@@ -1,10 +1,15 @@
-// LibTorch archives (module weights, optimiser state, tensors, strings) as smd files:
+// LibTorch archives as smd files, for training checkpoints (module weights and the
+// optimiser's state, which LibTorch serialises only this way):
 //
 //   magic (8 bytes) | u32 version | u64 payload size | payload | u32 CRC-32 of all before
 //
 // The payload is a torch::serialize archive. The wrapper adds what smd asks of every
 // binary file: a magic that names the kind of file, a format version, a checksum, and an
 // atomic write (core/util/file_util.h), so a crash never leaves half a checkpoint.
+//
+// Only for files a run writes for itself: LibTorch's reader compiles TorchScript type
+// declarations from the archive and a crafted one crashes it (fuzz/README.md). Model files,
+// which are passed around, are array files (core/util/array_file.h) instead.
 #ifndef SMD_CORE_MODEL_ARCHIVE_FILE_H_
 #define SMD_CORE_MODEL_ARCHIVE_FILE_H_
 

@@ -10,7 +10,8 @@
 #include "absl/strings/str_join.h"
 #include "core/geometry/topology.h"
 #include "core/motion/foot_contact.h"
-#include "core/model/archive_file.h"
+#include "core/model/module_arrays.h"
+#include "core/util/array_file.h"
 #include "core/util/json_fields.h"
 #include "core/util/status_macros.h"
 #include "core/util/torch_status.h"
@@ -28,21 +29,44 @@ absl::StatusOr<uint64_t> ParseHex(const nlohmann::json& j, const std::string& ke
   return std::stoull(j[key].get<std::string>(), nullptr, 16);
 }
 
-// The entries of a shape model, in its own file or nested in a bundle.
-void WriteShapeModel(torch::serialize::OutputArchive& archive, ShapeModel& model) {
+// The entries of a shape model, in its own file (prefix "") or in a bundle ("shape/").
+void PutShapeModel(NpzArrays& arrays, const std::string& prefix, ShapeModel& model) {
   nlohmann::json meta;
   meta["config"] = nlohmann::json::parse(ShapeAutoencoderConfigToJson(model.config));
   meta["body_model_id"] = model.body_model_id;
   meta["topology_hash"] = Hex(model.topology_hash);
-  WriteString(archive, "meta", meta.dump(2));
-  archive.write("mean", model.mean.to(torch::kCPU));
-  archive.write("std", model.std.to(torch::kCPU));
-  WriteModule(archive, "net", model.net);
+  arrays[prefix + "meta"] = MakeStringArray(meta.dump(2));
+  arrays[prefix + "mean"] = TensorToArray(model.mean);
+  arrays[prefix + "std"] = TensorToArray(model.std);
+  PutModule(arrays, prefix + "net/", *model.net);
 }
 
 absl::Status Expect(bool ok, const std::string& source, const std::string& what) {
   if (ok) return absl::OkStatus();
   return absl::DataLossError(absl::StrCat(source, ": ", what));
+}
+
+// GetTensor, refusing any dtype but float32 (what the geometry code reads).
+absl::StatusOr<torch::Tensor> GetFloatTensor(const NpzArrays& arrays, const std::string& key,
+                                             const std::string& source) {
+  SMD_ASSIGN_OR_RETURN(torch::Tensor t, GetTensor(arrays, key, source));
+  SMD_RETURN_IF_ERROR(Expect(t.scalar_type() == torch::kFloat32, source,
+                             absl::StrCat("entry \"", key, "\" is not float32")));
+  return t;
+}
+
+// ReadArrayFile, with what to do about a model file from before smd wrote its own format.
+absl::StatusOr<NpzArrays> ReadModelArrays(const std::string& path, absl::string_view magic,
+                                          uint32_t version) {
+  absl::StatusOr<NpzArrays> arrays = ReadArrayFile(path, magic, version);
+  if (absl::IsFailedPrecondition(arrays.status())) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        arrays.status().message(), ". Older model files held LibTorch archives, which smd no "
+        "longer reads (a crafted one could crash LibTorch's reader). Make it again with the "
+        "command that made it: smd train-shape trains again (the same config and seed give the "
+        "same model), smd train resumes from its last checkpoint and writes the bundle again"));
+  }
+  return arrays;
 }
 
 // meta["generation_defaults"], checked: a bundle whose defaults cannot run is refused at
@@ -175,29 +199,31 @@ torch::Tensor ShapeModel::Embed(const torch::Tensor& coefficients) {
 torch::Tensor ShapeModel::Decode(const torch::Tensor& z) { return net->Decode(z) * std + mean; }
 
 absl::Status SaveShapeModel(ShapeModel& model, const std::string& path) {
-  torch::serialize::OutputArchive archive;
-  WriteShapeModel(archive, model);
-  return WriteArchiveFile(path, kShapeModelMagic, kShapeModelVersion, archive);
+  NpzArrays arrays;
+  PutShapeModel(arrays, "", model);
+  return WriteArrayFile(path, kShapeModelMagic, kShapeModelVersion, arrays);
 }
 
 namespace {
 
-absl::StatusOr<ShapeModel> ReadShapeModel(torch::serialize::InputArchive& archive,
+absl::StatusOr<ShapeModel> TakeShapeModel(const NpzArrays& arrays, const std::string& prefix,
                                           const std::string& source, const c10::Device& device) {
-  SMD_ASSIGN_OR_RETURN(std::string meta_text, ReadString(archive, "meta"));
+  SMD_ASSIGN_OR_RETURN(std::string meta_text, GetStringArray(arrays, prefix + "meta", source));
   SMD_ASSIGN_OR_RETURN(nlohmann::json meta, ParseJsonText(meta_text, source));
   ShapeModel m;
   SMD_ASSIGN_OR_RETURN(m.config, ParseShapeAutoencoderConfig(meta.value("config", nlohmann::json::object()).dump(),
                                                              source + " shape config"));
   m.body_model_id = meta.value("body_model_id", "");
   SMD_ASSIGN_OR_RETURN(m.topology_hash, ParseHex(meta, "topology_hash", source));
-  SMD_ASSIGN_OR_RETURN(m.mean, ReadTensor(archive, "mean"));
-  SMD_ASSIGN_OR_RETURN(m.std, ReadTensor(archive, "std"));
+  SMD_ASSIGN_OR_RETURN(m.mean, GetTensor(arrays, prefix + "mean", source));
+  SMD_ASSIGN_OR_RETURN(m.std, GetTensor(arrays, prefix + "std", source));
   SMD_RETURN_IF_ERROR(Expect(m.mean.sizes().equals({m.config.k, 3}) &&
-                                 m.std.sizes().equals({m.config.k, 3}),
-                             source, "shape normalisation is not [k, 3]"));
+                                 m.std.sizes().equals({m.config.k, 3}) &&
+                                 m.mean.scalar_type() == torch::kFloat32 &&
+                                 m.std.scalar_type() == torch::kFloat32,
+                             source, "shape normalisation is not [k, 3] float32"));
   m.net = ShapeAutoencoder(m.config);
-  SMD_RETURN_IF_ERROR(ReadModule(archive, "net", m.net, source));
+  SMD_RETURN_IF_ERROR(TakeModule(arrays, prefix + "net/", *m.net, source));
   m.net->to(device);
   m.net->eval();
   m.mean = m.mean.to(device);
@@ -208,13 +234,12 @@ absl::StatusOr<ShapeModel> ReadShapeModel(torch::serialize::InputArchive& archiv
 }  // namespace
 
 absl::StatusOr<ShapeModel> LoadShapeModel(const std::string& path, const c10::Device& device) {
-  SMD_ASSIGN_OR_RETURN(auto archive,
-                       ReadArchiveFile(path, kShapeModelMagic, kShapeModelVersion, device));
-  return ReadShapeModel(*archive, path, device);
+  SMD_ASSIGN_OR_RETURN(NpzArrays arrays, ReadModelArrays(path, kShapeModelMagic, kShapeModelVersion));
+  return TakeShapeModel(arrays, "", path, device);
 }
 
 absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
-  torch::serialize::OutputArchive archive;
+  NpzArrays arrays;
   nlohmann::json meta;
   meta["config"] = nlohmann::json::parse(StaeConfigToJson(b.config));
   meta["diffusion_steps"] = b.diffusion_steps;
@@ -239,38 +264,32 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   }
   meta["shape_components"] = components;
   meta["training"] = b.training.empty() ? nlohmann::json::object() : nlohmann::json::parse(b.training);
-  WriteString(archive, "meta", meta.dump(2));
-  WriteModule(archive, "stae", b.stae);
-  WriteModule(archive, "dynamic", b.dynamic);
-  archive.write("normalizer_mean", b.normalizer.mean().to(torch::kCPU));
-  archive.write("normalizer_std", b.normalizer.std().to(torch::kCPU));
-  archive.write("basis", b.basis.to(torch::kCPU));
-  archive.write("template_vertices", b.body.template_vertices.to(torch::kCPU));
-  archive.write("faces", b.body.faces.to(torch::kCPU));
-  archive.write("joint_regressor", b.body.joint_regressor.to(torch::kCPU));
+  arrays["meta"] = MakeStringArray(meta.dump(2));
+  PutModule(arrays, "stae/", *b.stae);
+  PutModule(arrays, "dynamic/", *b.dynamic);
+  arrays["normalizer_mean"] = TensorToArray(b.normalizer.mean());
+  arrays["normalizer_std"] = TensorToArray(b.normalizer.std());
+  arrays["basis"] = TensorToArray(b.basis);
+  arrays["template_vertices"] = TensorToArray(b.body.template_vertices);
+  arrays["faces"] = TensorToArray(b.body.faces);
+  arrays["joint_regressor"] = TensorToArray(b.body.joint_regressor);
   if (b.body.skinning_weights.defined()) {
-    archive.write("skinning_weights", b.body.skinning_weights.to(torch::kCPU));
+    arrays["skinning_weights"] = TensorToArray(b.body.skinning_weights);
   }
   if (b.body.shape_directions.defined()) {
-    archive.write("shape_directions", b.body.shape_directions.to(torch::kCPU));
+    arrays["shape_directions"] = TensorToArray(b.body.shape_directions);
   }
   if (b.external_text != nullptr) {
     const std::string& bytes = b.external_text->bytes();
-    archive.write("external_text_encoder",
-                  torch::from_blob(const_cast<char*>(bytes.data()),
-                                   {static_cast<int64_t>(bytes.size())}, torch::kUInt8).clone());
+    arrays["external_text_encoder"] = MakeStringArray(bytes);
   }
-  torch::serialize::OutputArchive shape;
-  WriteShapeModel(shape, b.shape);
-  archive.write("shape", shape);
-  return WriteArchiveFile(path, kModelBundleMagic, kModelBundleVersion, archive);
+  PutShapeModel(arrays, "shape/", b.shape);
+  return WriteArrayFile(path, kModelBundleMagic, kModelBundleVersion, arrays);
 }
 
 absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::Device& device) {
-  SMD_ASSIGN_OR_RETURN(auto archive_ptr,
-                       ReadArchiveFile(path, kModelBundleMagic, kModelBundleVersion, device));
-  torch::serialize::InputArchive& archive = *archive_ptr;
-  SMD_ASSIGN_OR_RETURN(std::string meta_text, ReadString(archive, "meta"));
+  SMD_ASSIGN_OR_RETURN(NpzArrays arrays, ReadModelArrays(path, kModelBundleMagic, kModelBundleVersion));
+  SMD_ASSIGN_OR_RETURN(std::string meta_text, GetStringArray(arrays, "meta", path));
   SMD_ASSIGN_OR_RETURN(nlohmann::json meta, ParseJsonText(meta_text, path));
   ModelBundle b;
   SMD_ASSIGN_OR_RETURN(b.config, ParseStaeConfig(meta.value("config", nlohmann::json::object()).dump(),
@@ -301,18 +320,26 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
 
   b.stae = Stae(b.config);
   b.dynamic = DynamicEncoder(b.config, b.vocabulary.size());
-  SMD_RETURN_IF_ERROR(ReadModule(archive, "stae", b.stae, path));
-  SMD_RETURN_IF_ERROR(ReadModule(archive, "dynamic", b.dynamic, path));
-  SMD_ASSIGN_OR_RETURN(torch::Tensor mean, ReadTensor(archive, "normalizer_mean"));
-  SMD_ASSIGN_OR_RETURN(torch::Tensor std, ReadTensor(archive, "normalizer_std"));
+  SMD_RETURN_IF_ERROR(TakeModule(arrays, "stae/", *b.stae, path));
+  SMD_RETURN_IF_ERROR(TakeModule(arrays, "dynamic/", *b.dynamic, path));
+  SMD_ASSIGN_OR_RETURN(torch::Tensor mean, GetFloatTensor(arrays, "normalizer_mean", path));
+  SMD_ASSIGN_OR_RETURN(torch::Tensor std, GetFloatTensor(arrays, "normalizer_std", path));
   SMD_ASSIGN_OR_RETURN(b.normalizer, Normalizer::FromTensors(mean, std));
   SMD_RETURN_IF_ERROR(Expect(b.normalizer.k() == b.config.k, path,
                              "normalisation statistics do not have the model's k"));
-  SMD_ASSIGN_OR_RETURN(b.basis, ReadTensor(archive, "basis"));
-  SMD_ASSIGN_OR_RETURN(b.body.template_vertices, ReadTensor(archive, "template_vertices"));
-  SMD_ASSIGN_OR_RETURN(b.body.faces, ReadTensor(archive, "faces"));
-  SMD_ASSIGN_OR_RETURN(b.body.joint_regressor, ReadTensor(archive, "joint_regressor"));
+  SMD_ASSIGN_OR_RETURN(b.basis, GetFloatTensor(arrays, "basis", path));
+  SMD_ASSIGN_OR_RETURN(b.body.template_vertices, GetFloatTensor(arrays, "template_vertices", path));
+  SMD_ASSIGN_OR_RETURN(b.body.faces, GetTensor(arrays, "faces", path));
+  SMD_ASSIGN_OR_RETURN(b.body.joint_regressor, GetFloatTensor(arrays, "joint_regressor", path));
+  SMD_RETURN_IF_ERROR(Expect(b.body.template_vertices.dim() == 2 && b.body.template_vertices.size(1) == 3,
+                             path, "the template vertices are not [N, 3]"));
   const int64_t N = b.body.template_vertices.size(0);
+  SMD_RETURN_IF_ERROR(Expect(b.body.faces.scalar_type() == torch::kInt64 && b.body.faces.dim() == 2 &&
+                                 b.body.faces.size(1) == 3,
+                             path, "the faces are not [M, 3] int64"));
+  SMD_RETURN_IF_ERROR(Expect(b.body.faces.numel() == 0 ||
+                                 (b.body.faces.min().item<int64_t>() >= 0 && b.body.faces.max().item<int64_t>() < N),
+                             path, absl::StrCat("a face's vertex index is outside [0, ", N, ")")));
   SMD_RETURN_IF_ERROR(Expect(b.basis.dim() == 2 && b.basis.size(0) == N &&
                                  b.basis.size(1) == b.config.k,
                              path, absl::StrCat("the basis is not [", N, ", ", b.config.k, "]")));
@@ -321,12 +348,11 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                                  b.body.joint_regressor.size(0) ==
                                      static_cast<int64_t>(b.body.parents.size()),
                              path, "the joint regressor does not match the skeleton and mesh"));
-  torch::Tensor weights;
-  if (archive.try_read("skinning_weights", weights)) {
+  if (arrays.count("skinning_weights") > 0) {
+    SMD_ASSIGN_OR_RETURN(torch::Tensor weights, GetFloatTensor(arrays, "skinning_weights", path));
     const int64_t J = static_cast<int64_t>(b.body.parents.size());
     SMD_RETURN_IF_ERROR(Expect(N > 0 && weights.dim() == 2 && weights.size(0) == N && weights.size(1) == J,
                                path, absl::StrCat("the skinning weights are not [", N, ", ", J, "]")));
-    weights = weights.to(torch::kCPU).to(torch::kFloat32);
     const bool normalised = (weights.min().item<float>() >= 0) &&
                             (weights.sum(1) - 1).abs().max().item<float>() < 1e-3f;
     SMD_RETURN_IF_ERROR(Expect(normalised, path,
@@ -334,15 +360,15 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
     b.body.skinning_weights = weights;
   }
   if (!b.body.shape_components.empty()) {
-    torch::Tensor directions;
-    SMD_RETURN_IF_ERROR(Expect(archive.try_read("shape_directions", directions), path,
+    SMD_RETURN_IF_ERROR(Expect(arrays.count("shape_directions") > 0, path,
                                "shape components are listed but their directions are missing"));
+    SMD_ASSIGN_OR_RETURN(torch::Tensor directions, GetFloatTensor(arrays, "shape_directions", path));
     SMD_RETURN_IF_ERROR(Expect(directions.dim() == 3 &&
                                    directions.size(0) == b.body.num_shape_components() &&
                                    directions.size(1) == N && directions.size(2) == 3,
                                path, absl::StrCat("the shape directions are not [",
                                                   b.body.num_shape_components(), ", ", N, ", 3]")));
-    b.body.shape_directions = directions.to(torch::kCPU).to(torch::kFloat32);
+    b.body.shape_directions = directions;
   }
   for (const std::vector<int>* foot : {&b.body.left_foot, &b.body.right_foot}) {
     for (int v : *foot) {
@@ -356,21 +382,14 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                                           Hex(b.body.topology_hash))));
 
   if (b.config.external_text_dim > 0) {
-    SMD_ASSIGN_OR_RETURN(torch::Tensor bytes, ReadTensor(archive, "external_text_encoder"));
-    bytes = bytes.to(torch::kCPU).contiguous();
-    SMD_ASSIGN_OR_RETURN(
-        TorchScriptTextEncoder encoder,
-        TorchScriptTextEncoder::FromBytes(
-            std::string(static_cast<const char*>(bytes.data_ptr()), bytes.numel()),
-            path + " (external text encoder)", device));
+    SMD_ASSIGN_OR_RETURN(std::string bytes, GetStringArray(arrays, "external_text_encoder", path));
+    SMD_ASSIGN_OR_RETURN(TorchScriptTextEncoder encoder,
+                         TorchScriptTextEncoder::FromBytes(bytes, path + " (external text encoder)", device));
     SMD_RETURN_IF_ERROR(Expect(encoder.dim() == b.config.external_text_dim, path,
                                "the external text encoder's width does not match the config"));
     b.external_text = std::make_shared<TorchScriptTextEncoder>(std::move(encoder));
   }
-  torch::serialize::InputArchive shape_archive;
-  SMD_RETURN_IF_ERROR(Expect(archive.try_read("shape", shape_archive), path,
-                             "the shape model is missing"));
-  SMD_ASSIGN_OR_RETURN(b.shape, ReadShapeModel(shape_archive, path + " (shape model)", device));
+  SMD_ASSIGN_OR_RETURN(b.shape, TakeShapeModel(arrays, "shape/", path + " (shape model)", device));
   SMD_RETURN_IF_ERROR(Expect(b.shape.topology_hash == b.body.topology_hash &&
                                  b.shape.config.k == b.config.k &&
                                  b.shape.config.latent == b.config.shape_dim,

@@ -8,8 +8,9 @@
 //               turn coefficients into meshes and joints on that body: the spectral basis,
 //               the template mesh, the joint regressor and skeleton.
 //
-// Both are archive files (archive_file.h: magic, version, CRC). Loaders check every piece
-// against the others (sizes, vocabulary and action counts, the basis and faces against the
+// Both are array files (core/util/array_file.h: magic, version, named .npy arrays, CRC;
+// weights named "stae/<parameter>", ..., the shape model's under "shape/" in a bundle, JSON
+// metadata under "meta"). Loaders check every piece against the others (sizes, vocabulary and action counts, the basis and faces against the
 // stored topology hash) and refuse a bundle that does not hold together with a message
 // naming the file and the mismatch.
 //
@@ -44,9 +45,11 @@ namespace smd {
 
 inline constexpr char kShapeModelMagic[] = "SMDSHAPE";
 inline constexpr char kModelBundleMagic[] = "SMDMODEL";
-inline constexpr uint32_t kShapeModelVersion = 1;
-// Version 2: the translation row is normalised in velocity form (core/model/root_trajectory.h).
-inline constexpr uint32_t kModelBundleVersion = 2;
+// Shape model version 2, bundle version 3: array files (versions before held LibTorch
+// archives). Bundle version 2: the translation row is normalised in velocity form
+// (core/model/root_trajectory.h).
+inline constexpr uint32_t kShapeModelVersion = 2;
+inline constexpr uint32_t kModelBundleVersion = 3;
 
 // The body a model was trained on, as far as generation needs it.
 struct BundleBody {

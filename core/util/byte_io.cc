@@ -19,6 +19,14 @@ absl::StatusOr<std::string> ByteReader::GetString(absl::string_view field) {
   return out;
 }
 
+absl::StatusOr<absl::string_view> ByteReader::GetBytes(absl::string_view field, size_t size) {
+  absl::Status s = Need(field, size);
+  if (!s.ok()) return s;
+  const absl::string_view out = bytes_.substr(pos_, size);
+  pos_ += size;
+  return out;
+}
+
 absl::Status ByteReader::Need(absl::string_view field, size_t size) const {
   if (size > bytes_.size() - pos_) {
     return absl::DataLossError(absl::StrCat(source_, ": truncated while reading ", field,

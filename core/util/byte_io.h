@@ -62,6 +62,8 @@ class ByteReader {
   absl::StatusOr<float> GetF32(absl::string_view field) { return Get<float>(field); }
   absl::StatusOr<double> GetF64(absl::string_view field) { return Get<double>(field); }
   absl::StatusOr<std::string> GetString(absl::string_view field);
+  // The next `size` bytes, not copied: a view into the reader's range.
+  absl::StatusOr<absl::string_view> GetBytes(absl::string_view field, size_t size);
   // Copies `count` values into `out`.
   template <typename T>
   absl::Status GetArray(absl::string_view field, T* out, size_t count) {

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -7,12 +8,17 @@
 #include "core/geometry/primitives.h"
 #include "core/model/dynamic_encoder.h"
 #include "core/model/model_bundle.h"
+#include "core/model/module_arrays.h"
 #include "core/model/motion_generator.h"
 #include "core/model/stae.h"
 #include "core/model/text_vocabulary.h"
 #include "core/spectral/tensor_transform.h"
+#include "core/util/array_file.h"
+#include "core/util/byte_io.h"
+#include "core/util/checksum.h"
 #include "core/util/file_util.h"
 #include "core/util/status_macros.h"
+#include "tests/testing/fuzz_corpus.h"
 #include "tests/testing/procedural_bodies.h"
 
 namespace smd {
@@ -481,6 +487,77 @@ TEST(ModelBundle, DetectsCorruptionAndRejectsAnotherTopology) {
   mixed.shape.topology_hash ^= 1;
   ASSERT_TRUE(SaveModelBundle(mixed, path).ok());
   EXPECT_EQ(LoadModelBundle(path, torch::kCPU).status().code(), absl::StatusCode::kDataLoss);
+}
+
+// The bundle's arrays as saved, for tests that change one and write them back.
+NpzArrays SavedArrays(ModelBundle& bundle, const std::string& path) {
+  EXPECT_TRUE(SaveModelBundle(bundle, path).ok());
+  absl::StatusOr<NpzArrays> arrays = ReadArrayFile(path, kModelBundleMagic, kModelBundleVersion);
+  EXPECT_TRUE(arrays.ok()) << arrays.status();
+  return *arrays;
+}
+
+TEST(ModelBundle, RefusesWeightsThatDoNotFitItsConfigNamingTheEntry) {
+  ModelBundle bundle = TinyBundle();
+  const std::string path = TempPath("refit.smdmodel");
+  const NpzArrays saved = SavedArrays(bundle, path);
+  std::string some_weight;
+  for (const auto& [name, array] : saved) {
+    if (name.rfind("stae/", 0) == 0 && array.ndim() == 2) some_weight = name;
+  }
+  ASSERT_FALSE(some_weight.empty());
+  // Each change, written back, must be refused with DATA_LOSS naming what is wrong.
+  auto refused = [&](const std::function<void(NpzArrays&)>& change, const std::string& expected) {
+    NpzArrays arrays = saved;
+    change(arrays);
+    ASSERT_TRUE(WriteArrayFile(path, kModelBundleMagic, kModelBundleVersion, arrays).ok());
+    absl::Status s = LoadModelBundle(path, torch::kCPU).status();
+    EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss) << s;
+    EXPECT_NE(s.message().find(expected), std::string::npos) << s;
+  };
+  refused([&](NpzArrays& a) { a.erase(some_weight); }, "\"" + some_weight + "\" are missing");
+  refused([&](NpzArrays& a) { a[some_weight].shape[1] -= 1; a[some_weight].data.resize(
+                                  a[some_weight].num_elements() * 4); },
+          "\"" + some_weight + "\" are [");
+  refused([&](NpzArrays& a) { a["stae/bogus.weight"] = MakeNpyArray<float>({1}, std::vector<float>{0}); },
+          "\"stae/bogus.weight\" belong to no part");
+  refused([&](NpzArrays& a) { a["shape/net/bogus"] = MakeNpyArray<float>({1}, std::vector<float>{0}); }, "shape/net/bogus");
+  // Arrays of the wrong dtype are refused, not read as floats.
+  refused([&](NpzArrays& a) {
+    a["template_vertices"] = TensorToArray(bundle.body.template_vertices.to(torch::kFloat64));
+  }, "\"template_vertices\" is not float32");
+  refused([&](NpzArrays& a) {
+    a["faces"] = TensorToArray(bundle.body.faces.to(torch::kInt32));
+  }, "faces are not [M, 3] int64");
+  refused([&](NpzArrays& a) {
+    torch::Tensor f = bundle.body.faces.clone();
+    f[0][0] = bundle.body.num_vertices();
+    a["faces"] = TensorToArray(f);
+  }, "outside [0, ");
+  refused([&](NpzArrays& a) { a["meta"] = MakeNpyArray<float>({1}, std::vector<float>{0}); }, "\"meta\" is not a string");
+}
+
+// The fuzz input that crashed LibTorch 1.13's archive reader
+// (fuzz/corpus/model_bundle/regress-libtorch-archive: a mode byte, then a LibTorch archive
+// whose TorchScript type declaration under archive/code/ is mutated) as the file it came
+// from, a version-2 bundle: refused by its version, with what to do, before anything parses
+// its payload.
+TEST(ModelBundle, RefusesTheLibTorchArchivesOfEarlierVersionsSayingWhatToDo) {
+  const std::string input = testing::FuzzCorpusFile("model_bundle", "regress-libtorch-archive");
+  ASSERT_GT(input.size(), 1000u);
+  ASSERT_EQ(input.substr(1, 2), "PK");  // a zip: the LibTorch archive
+  ByteWriter w;
+  w.PutRaw(kModelBundleMagic, 8);
+  w.PutU32(2);
+  w.PutU64(input.size() - 1);
+  w.PutRaw(input.data() + 1, input.size() - 1);
+  w.PutU32(Crc32(w.bytes().data(), w.size()));
+  const std::string path = TempPath("libtorch-archive.smdmodel");
+  ASSERT_TRUE(WriteFileAtomically(path, w.bytes()).ok());
+  absl::Status s = LoadModelBundle(path, torch::kCPU).status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kFailedPrecondition) << s;
+  EXPECT_NE(s.message().find("format version 2, this build reads version 3"), std::string::npos) << s;
+  EXPECT_NE(s.message().find("smd train resumes from its last checkpoint"), std::string::npos) << s;
 }
 
 }  // namespace
