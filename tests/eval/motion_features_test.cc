@@ -7,7 +7,7 @@
 
 #include "core/body/body_forward.h"
 #include "core/body/procedural_body.h"
-#include "core/data/canonical_motion.h"
+#include "core/eval/clip_features.h"
 #include "core/motion/procedural_motion.h"
 
 namespace smd {
@@ -32,7 +32,8 @@ const Fixture& Shared() {
   return *f;
 }
 
-// The joints [F, 3J] regressed from the meshes of a procedural clip on a body of `shape`.
+// The joints [F, 3J] regressed from the meshes of a procedural clip on a body of `shape`
+// (core/eval/clip_features.h).
 FeatureRows ClipJoints(const std::string& action, const Eigen::VectorXf& shape, uint32_t seed,
                        int frames) {
   const Fixture& f = Shared();
@@ -41,17 +42,9 @@ FeatureRows ClipJoints(const std::string& action, const Eigen::VectorXf& shape, 
   spec.num_frames = frames;
   absl::StatusOr<MotionClip> clip = GenerateProceduralClip(f.body, spec);
   EXPECT_TRUE(clip.ok()) << clip.status();
-  absl::StatusOr<PosedClip> posed = PoseClip(*f.tensors, *clip);
-  EXPECT_TRUE(posed.ok()) << posed.status();
-  const int J = f.body.num_joints(), N = f.body.num_vertices();
-  FeatureRows joints(frames, 3 * J);
-  for (int t = 0; t < frames; ++t) {
-    const Eigen::MatrixXf v = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-        posed->vertices.row(t).data(), N, 3);
-    const Eigen::MatrixXf j = f.body.j_regressor * v;
-    for (int i = 0; i < J; ++i) joints.block<1, 3>(t, 3 * i) = j.row(i);
-  }
-  return joints;
+  absl::StatusOr<FeatureRows> joints = ClipJointPositions(f.body, *f.tensors, *clip);
+  EXPECT_TRUE(joints.ok()) << joints.status();
+  return *joints;
 }
 
 FeatureRows Features(const FeatureRows& joints, double fps = 20) {
@@ -148,6 +141,25 @@ TEST(MotionFeatures, AWalkGoesForwardWithFeetInTurn) {
   EXPECT_LT(left, 0.95f);
   EXPECT_GT(right, 0.1f);
   EXPECT_LT(right, 0.95f);
+}
+
+TEST(ClipFeatures, AreTheFeaturesOfTheRegressedJointsOfClipsAndMeshMotions) {
+  const Fixture& fx = Shared();
+  ProceduralClipSpec spec = SampleProceduralSpec(Action::kWalk, {}, 9);
+  spec.num_frames = 30;
+  const MotionClip clip = *GenerateProceduralClip(fx.body, spec);
+  absl::StatusOr<FeatureRows> features = ClipFeatures(fx.body, *fx.tensors, clip, fx.skeleton);
+  ASSERT_TRUE(features.ok()) << features.status();
+  const FeatureRows joints = *ClipJointPositions(fx.body, *fx.tensors, clip);
+  EXPECT_EQ(*features, Features(joints));
+  MeshMotion generated;
+  generated.fps = 20;
+  generated.joints = joints;
+  generated.parents = fx.body.parents;
+  EXPECT_EQ(*MeshMotionFeatures(generated, fx.skeleton, "generated walk"), *features);
+  generated.fps = 0;
+  absl::Status bad = MeshMotionFeatures(generated, fx.skeleton, "generated walk").status();
+  EXPECT_NE(bad.message().find("generated walk"), std::string::npos) << bad;
 }
 
 TEST(MotionFeatures, RefuseWhatTheyAreNotDefinedOnNamingTheSource) {
