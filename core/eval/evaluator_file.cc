@@ -54,14 +54,18 @@ torch::Tensor MotionEvaluator::EmbedMotions(const torch::Tensor& features, const
   return motion->Embed(movement->Encode(x), code_lengths);
 }
 
-torch::Tensor MotionEvaluator::EmbedTexts(const std::vector<std::string>& texts) {
-  torch::NoGradGuard no_grad;
+torch::Tensor MotionEvaluator::Tokens(const std::vector<std::string>& texts) const {
   torch::Tensor tokens = torch::zeros({static_cast<int64_t>(texts.size()), config.max_words}, torch::kInt64);
   for (size_t i = 0; i < texts.size(); ++i) {
     const std::vector<int64_t> ids = vocabulary.Encode(texts[i], config.max_words);
     for (size_t j = 0; j < ids.size(); ++j) tokens[static_cast<int64_t>(i)][static_cast<int64_t>(j)] = ids[j];
   }
-  return text->Embed(tokens.to(device()));
+  return tokens.to(device());
+}
+
+torch::Tensor MotionEvaluator::EmbedTexts(const std::vector<std::string>& texts) {
+  torch::NoGradGuard no_grad;
+  return text->Embed(Tokens(texts));
 }
 
 c10::Device MotionEvaluator::device() const { return feature_mean.device(); }

@@ -44,6 +44,8 @@ struct MotionEvaluator {
   torch::Tensor EmbedMotions(const torch::Tensor& features, const torch::Tensor& lengths);
   // -> unit embeddings [texts, E], tokenised as the model's text encoder does. No gradient.
   torch::Tensor EmbedTexts(const std::vector<std::string>& texts);
+  // The token ids [texts, max_words] int64 (0-padded) on the evaluator's device.
+  torch::Tensor Tokens(const std::vector<std::string>& texts) const;
   // The networks' device.
   c10::Device device() const;
 };
