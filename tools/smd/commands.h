@@ -35,6 +35,7 @@ void AddBodyCommand(CLI::App& app, int* exit_code);
 void AddTrainCommands(CLI::App& app, int* exit_code);  // train-shape, train
 void AddGenerateCommand(CLI::App& app, int* exit_code);
 void AddEvalCommand(CLI::App& app, int* exit_code);
+void AddTrainEvaluatorCommand(CLI::App& app, int* exit_code);
 
 }  // namespace smd::tools
 
