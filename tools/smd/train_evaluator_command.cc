@@ -5,7 +5,10 @@
 // split, whose bodies and performers it never saw.
 //
 //   smd train-evaluator --out models/smd-evaluator.smdeval --subjects 40 \
-//       --bvh-dir ../shared/data/cmu-mocap/bvh --mapping models/retarget/cmu_to_smpl.json
+//       --bvh-dir ../shared/data/cmu-mocap/bvh --bvh-dir ../shared/data/cmu-mocap/bvh-mb \
+//       --descriptions ../shared/data/cmu-mocap/descriptions.tsv \
+//       --mapping models/retarget/cmu_daz_to_smpl.json --mapping models/retarget/cmu_asf_to_smpl.json \
+//       --mapping models/retarget/cmu_mb_to_smpl.json
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -35,7 +38,8 @@ struct TrainEvaluatorArgs {
   int subjects = 40;
   int clips_per_action = 3;
   uint64_t seed = 1;
-  std::string bvh_dir, descriptions;
+  std::vector<std::string> bvh_dirs;
+  std::string descriptions;
   std::vector<std::string> mappings;
   EvaluatorTrainConfig train;
   bool no_progress = false;
@@ -81,8 +85,10 @@ absl::Status Run(const TrainEvaluatorArgs& args) {
   sources.push_back(std::make_unique<ProceduralMotionSource>(
       body, ProceduralSourceOptions{.num_subjects = args.subjects, .clips_per_action = args.clips_per_action,
                                     .seed = args.seed}));
-  if (!args.bvh_dir.empty()) {
-    if (args.mappings.empty()) return absl::InvalidArgumentError("--bvh-dir needs --mapping FILE.json");
+  if (!args.bvh_dirs.empty() && args.mappings.empty()) {
+    return absl::InvalidArgumentError("--bvh-dir needs --mapping FILE.json");
+  }
+  for (const std::string& dir : args.bvh_dirs) {
     std::vector<JointMapping> mappings;
     for (const std::string& file : args.mappings) {
       SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(file));
@@ -91,7 +97,7 @@ absl::Status Run(const TrainEvaluatorArgs& args) {
     RetargetOptions o;
     o.drop_first_frame = true;  // the CMU conversions start with a T-pose frame
     SMD_ASSIGN_OR_RETURN(std::unique_ptr<BvhDirectorySource> bvh,
-                         BvhDirectorySource::Create(body, args.bvh_dir, std::move(mappings), args.descriptions, o));
+                         BvhDirectorySource::Create(body, dir, std::move(mappings), args.descriptions, o));
     sources.push_back(std::move(bvh));
   }
   std::vector<std::string> actions = ActionNames();
@@ -131,9 +137,10 @@ void AddTrainEvaluatorCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--clips-per-action", args->clips_per_action, "procedural clips per body and action")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "procedural library and training seed")->capture_default_str();
-  cmd->add_option("--bvh-dir", args->bvh_dir, "real capture: a directory of .bvh files");
+  cmd->add_option("--bvh-dir", args->bvh_dirs, "real capture: a directory of .bvh files (repeatable)");
   cmd->add_option("--descriptions", args->descriptions, "real capture: clip descriptions TSV");
-  cmd->add_option("--mapping", args->mappings, "real capture: joint mapping JSON (repeatable)");
+  cmd->add_option("--mapping", args->mappings,
+                  "real capture: joint mapping JSON (repeatable; each clip takes the one that fits it)");
   cmd->add_option("--window", args->train.window, "frames per training window")->capture_default_str();
   cmd->add_option("--batch", args->train.batch, "pairs per batch")->capture_default_str();
   cmd->add_option("--autoencoder-steps", args->train.autoencoder_steps, "movement autoencoder steps")
