@@ -100,11 +100,14 @@ TEST(SmdClient, GeneratesAGlbThatReadsBackAndValidates) {
 
 TEST(SmdClient, SameSeedSameMotionAndEveryFormat) {
   const std::string a = TempDirectory() + "/a.npz", b = TempDirectory() + "/b.npz", c = TempDirectory() + "/c.npz";
-  ASSERT_EQ(RunClient(Generate(a)).exit_code, 0);
-  ASSERT_EQ(RunClient(Generate(b)).exit_code, 0);
+  const ClientRun run1 = RunClient(Generate(a));
+  ASSERT_EQ(run1.exit_code, 0) << run1.err;
+  const ClientRun run2 = RunClient(Generate(b));
+  ASSERT_EQ(run2.exit_code, 0) << run2.err;
   std::vector<std::string> other = Generate(c);
   other[other.size() - 3] = "8";  // --seed 8
-  ASSERT_EQ(RunClient(other).exit_code, 0);
+  const ClientRun run3 = RunClient(other);
+  ASSERT_EQ(run3.exit_code, 0) << run3.err;
   absl::StatusOr<MeshMotion> ma = ReadMotionNpz(a), mb = ReadMotionNpz(b), mc = ReadMotionNpz(c);
   ASSERT_TRUE(ma.ok() && mb.ok() && mc.ok());
   EXPECT_TRUE(ma->vertices == mb->vertices);
@@ -112,7 +115,8 @@ TEST(SmdClient, SameSeedSameMotionAndEveryFormat) {
   EXPECT_EQ(ma->joint_names.size(), 24u);
 
   const std::string bvh_path = TempDirectory() + "/walk.bvh";
-  ASSERT_EQ(RunClient(Generate(bvh_path)).exit_code, 0);
+  const ClientRun run4 = RunClient(Generate(bvh_path));
+  ASSERT_EQ(run4.exit_code, 0) << run4.err;
   absl::StatusOr<BvhMotion> bvh = ReadBvh(bvh_path);
   ASSERT_TRUE(bvh.ok()) << bvh.status();
   EXPECT_EQ(bvh->num_frames(), 30);
@@ -129,7 +133,8 @@ TEST(SmdClient, SameSeedSameMotionAndEveryFormat) {
   EXPECT_LT(worst, 0.01);
 
   const std::string dir = TempDirectory() + "/walk_obj";
-  ASSERT_EQ(RunClient(Generate(dir)).exit_code, 0);
+  const ClientRun run5 = RunClient(Generate(dir));
+  ASSERT_EQ(run5.exit_code, 0) << run5.err;
   EXPECT_TRUE(std::filesystem::exists(dir + "/frame_029.obj"));
 }
 
