@@ -57,6 +57,12 @@ absl::StatusOr<Connection> Connection::Create(const ConnectionOptions& options) 
   // A replica that went away is tried again within 5 s (gRPC's default backoff grows to
   // 120 s), so a restarted one rejoins the rotation quickly.
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 5000);
+  // And the first reconnect comes after 0.1 s, not gRPC's 1 s: kServiceConfig's retries of
+  // UNAVAILABLE (within about 1.5 s) can then reach a new connection. With the default, one
+  // failed connect attempt failed every retry too (seen once in a test on a loaded machine:
+  // a live server, a connect that failed with ENOENT, exit 24).
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   c.channel_ = grpc::CreateCustomChannel(Target(options.server), credentials, args);
   return c;
 }

@@ -34,8 +34,10 @@ struct ConnectionOptions {
 
 // The retry policy, documented for operators (docs/CLIENT.md, docs/DEPLOY.md):
 //  - gRPC itself retries any call that fails UNAVAILABLE before the server answered
-//    (no replica reachable, a connection refused or reset): up to 4 attempts, backoff
-//    0.1 s doubling to 1 s, on whichever replica round-robin picks next (service config).
+//    (no replica reachable, a connection refused or reset): up to 5 attempts, backoff
+//    0.1 s doubling to 1 s, on whichever replica round-robin picks next (service config);
+//    a failed connection is tried again after 0.1 s (growing to 5 s), so the attempts can
+//    reach it.
 //  - A GenerateMotion that fails UNAVAILABLE after the server accepted it (the replica
 //    died mid-call) is sent again whole by RunGenerateMotion, `retries` more times, with
 //    the same seed (the client draws one when the request has none), so the motion is
@@ -45,7 +47,7 @@ inline constexpr char kServiceConfig[] = R"({
   "loadBalancingConfig": [{"round_robin": {}}],
   "methodConfig": [{
     "name": [{"service": "smd.v1.MotionService"}, {"service": "grpc.health.v1.Health"}],
-    "retryPolicy": {"maxAttempts": 4, "initialBackoff": "0.1s", "maxBackoff": "1s",
+    "retryPolicy": {"maxAttempts": 5, "initialBackoff": "0.1s", "maxBackoff": "1s",
                     "backoffMultiplier": 2, "retryableStatusCodes": ["UNAVAILABLE"]}
   }]
 })";
