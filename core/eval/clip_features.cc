@@ -6,6 +6,11 @@
 
 namespace smd {
 
+absl::StatusOr<FeatureSkeleton> BodyFeatureSkeleton(const BodyModel& body) {
+  const Eigen::MatrixXf rest = body.j_regressor * body.v_template;
+  return MakeFeatureSkeleton(body.parents, FeatureRows(rest));
+}
+
 absl::StatusOr<FeatureRows> ClipJointPositions(const BodyModel& body, const BodyModelTensors& tensors,
                                                const MotionClip& clip) {
   SMD_ASSIGN_OR_RETURN(PosedClip posed, PoseClip(tensors, clip));

@@ -19,6 +19,10 @@
 
 namespace smd {
 
+// The body's rest joints (its regressor applied to its template) as the reference skeleton
+// that motions are retargeted onto. MakeFeatureSkeleton's errors.
+absl::StatusOr<FeatureSkeleton> BodyFeatureSkeleton(const BodyModel& body);
+
 // The joints [F, 3J] regressed (body.j_regressor) from the clip's meshes posed on `body`
 // with the clip's shape. PoseClip's errors (core/data/canonical_motion.h).
 absl::StatusOr<FeatureRows> ClipJointPositions(const BodyModel& body, const BodyModelTensors& tensors,

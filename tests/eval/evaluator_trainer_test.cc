@@ -24,8 +24,7 @@ const Data& Shared() {
     auto* out = new Data;
     const BodyModel body = *BuildProceduralBody({.target_vertices = 2000});
     const BodyModelTensors tensors = *BodyModelTensors::Create(body, c10::Device(c10::kCPU));
-    const Eigen::MatrixXf rest = body.j_regressor * body.v_template;
-    out->skeleton = *MakeFeatureSkeleton(body.parents, FeatureRows(rest));
+    out->skeleton = *BodyFeatureSkeleton(body);
     std::vector<std::string> captions;
     for (int a = 0; a < static_cast<int>(out->actions.size()); ++a) {
       for (uint32_t seed = 0; seed < 4; ++seed) {

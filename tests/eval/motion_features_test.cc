@@ -25,8 +25,7 @@ const Fixture& Shared() {
     auto* out = new Fixture{*BuildProceduralBody({.target_vertices = 2000}), nullptr, {}};
     out->tensors = std::make_unique<BodyModelTensors>(
         *BodyModelTensors::Create(out->body, c10::Device(c10::kCPU)));
-    const Eigen::MatrixXf rest = out->body.j_regressor * out->body.v_template;
-    out->skeleton = *MakeFeatureSkeleton(out->body.parents, FeatureRows(rest));
+    out->skeleton = *BodyFeatureSkeleton(out->body);
     return out;
   }();
   return *f;

@@ -78,8 +78,7 @@ absl::Status Collect(const BodyModel& body, const BodyModelTensors& tensors, con
 absl::Status Run(const TrainEvaluatorArgs& args) {
   SMD_ASSIGN_OR_RETURN(BodyModel body, BuildProceduralBody());
   SMD_ASSIGN_OR_RETURN(BodyModelTensors tensors, BodyModelTensors::Create(body, c10::Device(c10::kCPU)));
-  const Eigen::MatrixXf rest = body.j_regressor * body.v_template;
-  SMD_ASSIGN_OR_RETURN(FeatureSkeleton skeleton, MakeFeatureSkeleton(body.parents, FeatureRows(rest)));
+  SMD_ASSIGN_OR_RETURN(FeatureSkeleton skeleton, BodyFeatureSkeleton(body));
 
   std::vector<std::unique_ptr<MotionSource>> sources;
   sources.push_back(std::make_unique<ProceduralMotionSource>(
