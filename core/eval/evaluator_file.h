@@ -50,7 +50,8 @@ struct MotionEvaluator {
   c10::Device device() const;
 };
 
-// A new, untrained evaluator: networks of `config` on `device`, mean 0 and std 1.
+// A new, untrained evaluator: networks of `config` on `device` (initial weights from
+// LibTorch's global generator: seed it first for a repeatable evaluator), mean 0 and std 1.
 // INVALID_ARGUMENT if a size in `config` is below 1, feature_dim is not
 // kMotionFeatureWidth, or the vocabulary or action names do not have the config's sizes.
 absl::StatusOr<MotionEvaluator> NewMotionEvaluator(const EvaluatorConfig& config, TextVocabulary vocabulary,

@@ -54,6 +54,7 @@ MotionEvaluator Untrained() {
   c.max_words = 16;
   c.vocabulary_size = static_cast<int>(d.vocabulary.size());
   c.num_actions = static_cast<int>(d.actions.size());
+  torch::manual_seed(1);  // the initial weights
   return *NewMotionEvaluator(c, d.vocabulary, d.actions, d.skeleton, c10::Device(c10::kCPU));
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "core/body/body_forward.h"
 #include "core/body/procedural_body.h"
 #include "core/data/file_sources.h"
@@ -110,6 +111,9 @@ absl::Status Run(const TrainEvaluatorArgs& args) {
   EvaluatorConfig config;
   config.vocabulary_size = static_cast<int>(vocabulary.size());
   config.num_actions = static_cast<int>(actions.size());
+  // The networks' initial weights come from LibTorch's generator: seeded, so that the same
+  // command gives the same evaluator.
+  torch::manual_seed(args.seed);
   SMD_ASSIGN_OR_RETURN(MotionEvaluator evaluator, NewMotionEvaluator(config, std::move(vocabulary), actions,
                                                                      skeleton, c10::Device(c10::kCPU)));
   spdlog::info("training on {} clips, testing on {}, {} actions, {} words", train.size(), test.size(),
@@ -121,8 +125,14 @@ absl::Status Run(const TrainEvaluatorArgs& args) {
   std::printf("train clips %zu, test clips %zu (held-out subjects)\n", train.size(), test.size());
   std::printf("autoencoder loss %.4f, contrastive loss %.3f, action loss %.3f\n", r.reconstruction, r.contrastive,
               r.action);
-  std::printf("test R-precision top-3 %.3f (chance 0.094), action accuracy %.3f\n", r.test_top3,
-              r.test_action_accuracy);
+  if (test.size() >= 32) {
+    std::printf("test R-precision top-3 %.3f (chance 0.094), action accuracy %.3f\n", r.test_top3,
+                r.test_action_accuracy);
+  } else {
+    // R-precision draws batches of 32 test pairs; fewer clips cannot fill one.
+    std::printf("test: %zu clips, too few for R-precision (32); action accuracy %s\n", test.size(),
+                test.empty() ? "n/a" : absl::StrFormat("%.3f", r.test_action_accuracy).c_str());
+  }
   return absl::OkStatus();
 }
 
