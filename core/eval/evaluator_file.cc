@@ -49,9 +49,13 @@ absl::Status Expect(bool ok, const std::string& source, const std::string& what)
 
 torch::Tensor MotionEvaluator::EmbedMotions(const torch::Tensor& features, const torch::Tensor& lengths) {
   torch::NoGradGuard no_grad;
-  const torch::Tensor x = (features.to(device()) - feature_mean) / feature_std;
-  const torch::Tensor code_lengths = (lengths / kMovementStride).clamp_min(1);
-  return motion->Embed(movement->Encode(x), code_lengths);
+  return motion->Embed(movement->Encode(Normalize(features, lengths)), MovementLengths(lengths));
+}
+
+torch::Tensor MotionEvaluator::Normalize(const torch::Tensor& features, const torch::Tensor& lengths) const {
+  const torch::Tensor l = lengths.to(device());
+  const torch::Tensor valid = (torch::arange(features.size(1), l.options()).unsqueeze(0) < l.unsqueeze(1)).unsqueeze(2);
+  return ((features.to(device()) - feature_mean) / feature_std) * valid;
 }
 
 torch::Tensor MotionEvaluator::Tokens(const std::vector<std::string>& texts) const {
@@ -97,6 +101,11 @@ absl::StatusOr<MotionEvaluator> NewMotionEvaluator(const EvaluatorConfig& config
   }
   e.training = "{}";
   return e;
+}
+
+Embeddings ToEmbeddings(const torch::Tensor& embeddings) {
+  const torch::Tensor z = embeddings.detach().to(torch::kCPU).to(torch::kFloat64).contiguous();
+  return Eigen::Map<const Embeddings>(z.data_ptr<double>(), z.size(0), z.size(1));
 }
 
 absl::Status SaveMotionEvaluator(MotionEvaluator& e, const std::string& path) {

@@ -18,6 +18,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/eval/embedding_metrics.h"
 #include "core/eval/evaluator_networks.h"
 #include "core/eval/motion_features.h"
 #include "core/model/text_vocabulary.h"
@@ -42,6 +43,10 @@ struct MotionEvaluator {
   // features [B, T, D] as MotionFeatures gives them (not normalised), T a multiple of
   // kMovementStride; lengths [B] frames in [1, T] -> unit embeddings [B, E]. No gradient.
   torch::Tensor EmbedMotions(const torch::Tensor& features, const torch::Tensor& lengths);
+  // What the networks read: features [B, T, D] scaled by the feature statistics, zero past
+  // each row's length (the padding the movement encoder was trained with), on the
+  // evaluator's device.
+  torch::Tensor Normalize(const torch::Tensor& features, const torch::Tensor& lengths) const;
   // -> unit embeddings [texts, E], tokenised as the model's text encoder does. No gradient.
   torch::Tensor EmbedTexts(const std::vector<std::string>& texts);
   // The token ids [texts, max_words] int64 (0-padded) on the evaluator's device.
@@ -57,6 +62,10 @@ struct MotionEvaluator {
 absl::StatusOr<MotionEvaluator> NewMotionEvaluator(const EvaluatorConfig& config, TextVocabulary vocabulary,
                                                    std::vector<std::string> action_names,
                                                    const FeatureSkeleton& skeleton, const c10::Device& device);
+
+// Embeddings [B, E] (any device and float dtype) as the metrics read them
+// (core/eval/embedding_metrics.h).
+Embeddings ToEmbeddings(const torch::Tensor& embeddings);
 
 absl::Status SaveMotionEvaluator(MotionEvaluator& evaluator, const std::string& path);
 // In eval mode on `device`. NOT_FOUND if missing; DATA_LOSS naming `path` for a bad file or

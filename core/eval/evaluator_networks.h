@@ -40,6 +40,11 @@ struct EvaluatorConfig {
 // The movement codes' frame rate divides the features' by this (two stride-2 convolutions).
 inline constexpr int kMovementStride = 4;
 
+// The movement codes' lengths [B] of feature windows `frames` [B] long: a quarter, at least 1.
+inline torch::Tensor MovementLengths(const torch::Tensor& frames) {
+  return torch::div(frames, kMovementStride, "floor").clamp_min(1);
+}
+
 class MovementEncoderImpl : public torch::nn::Module {
  public:
   explicit MovementEncoderImpl(const EvaluatorConfig& config);

@@ -77,12 +77,8 @@ Batch MakeBatch(const std::vector<const EvaluatorClip*>& clips, const std::vecto
     actions[b] = clip.action;
     batch.captions.push_back(clip.captions[caption_index[b]]);
   }
-  batch.lengths = torch::tensor(lengths, torch::kInt64);
-  const torch::Tensor valid =
-      (torch::arange(window).unsqueeze(0) < batch.lengths.unsqueeze(1)).unsqueeze(2).to(torch::kFloat32);
-  const torch::Tensor mean = e.feature_mean.to(torch::kCPU), spread = e.feature_std.to(torch::kCPU);
-  batch.features = (((features - mean) / spread) * valid).to(e.device());
-  batch.lengths = batch.lengths.to(e.device());
+  batch.lengths = torch::tensor(lengths, torch::kInt64).to(e.device());
+  batch.features = e.Normalize(features, batch.lengths);
   batch.actions = torch::tensor(actions, torch::kInt64).to(e.device());
   torch::Tensor same = torch::zeros({B, B}, torch::kBool);
   for (int64_t i = 0; i < B; ++i) {
@@ -145,27 +141,26 @@ void SetStatistics(const std::vector<EvaluatorClip>& train, MotionEvaluator* e) 
 void Evaluate(const std::vector<EvaluatorClip>& test, int window, MotionEvaluator* e, EvaluatorTrainReport* r) {
   if (test.empty()) return;
   torch::NoGradGuard no_grad;
-  Embeddings motion(test.size(), e->config.embedding), text(test.size(), e->config.embedding);
-  int64_t with_action = 0, correct = 0;
+  std::vector<torch::Tensor> motion, text, predicted;
   for (size_t first = 0; first < test.size(); first += 64) {
     std::vector<const EvaluatorClip*> clips;
     for (size_t i = first; i < std::min(test.size(), first + 64); ++i) clips.push_back(&test[i]);
     const std::vector<int> zeros(clips.size(), 0);
     const Batch batch = MakeBatch(clips, zeros, zeros, window, *e);
-    const torch::Tensor z = e->motion->Embed(e->movement->Encode(batch.features), (batch.lengths / kMovementStride).clamp_min(1));
-    const torch::Tensor t = e->text->Embed(e->Tokens(batch.captions));
-    const torch::Tensor predicted = e->classifier->Logits(z).argmax(1).to(torch::kCPU);
-    const torch::Tensor zc = z.to(torch::kCPU).to(torch::kFloat64).contiguous(), tc = t.to(torch::kCPU).to(torch::kFloat64).contiguous();
-    for (size_t i = 0; i < clips.size(); ++i) {
-      motion.row(first + i) = Eigen::Map<const Eigen::RowVectorXd>(zc[i].data_ptr<double>(), e->config.embedding);
-      text.row(first + i) = Eigen::Map<const Eigen::RowVectorXd>(tc[i].data_ptr<double>(), e->config.embedding);
-      if (clips[i]->action >= 0) {
-        ++with_action;
-        correct += predicted[i].item<int64_t>() == clips[i]->action ? 1 : 0;
-      }
-    }
+    motion.push_back(e->motion->Embed(e->movement->Encode(batch.features), MovementLengths(batch.lengths)));
+    text.push_back(e->EmbedTexts(batch.captions));
+    predicted.push_back(e->classifier->Logits(motion.back()).argmax(1).to(torch::kCPU));
   }
-  if (test.size() >= 32) r->test_top3 = RetrievalPrecisionOf(motion, text, 32, 1)->top[2];
+  const torch::Tensor labels = torch::cat(predicted);
+  int64_t with_action = 0, correct = 0;
+  for (size_t i = 0; i < test.size(); ++i) {
+    if (test[i].action < 0) continue;
+    ++with_action;
+    correct += labels[static_cast<int64_t>(i)].item<int64_t>() == test[i].action ? 1 : 0;
+  }
+  if (test.size() >= 32) {
+    r->test_top3 = RetrievalPrecisionOf(ToEmbeddings(torch::cat(motion)), ToEmbeddings(torch::cat(text)), 32, 1)->top[2];
+  }
   r->test_action_accuracy = with_action > 0 ? static_cast<double>(correct) / with_action : 0;
 }
 
@@ -212,7 +207,7 @@ absl::StatusOr<EvaluatorTrainReport> TrainMotionEvaluator(const std::vector<Eval
         torch::NoGradGuard no_grad;
         codes = e->movement->Encode(batch.features);
       }
-      const torch::Tensor z = e->motion->Embed(codes, (batch.lengths / kMovementStride).clamp_min(1));
+      const torch::Tensor z = e->motion->Embed(codes, MovementLengths(batch.lengths));
       const torch::Tensor t = e->text->Embed(e->Tokens(batch.captions));
       torch::Tensor contrastive = ContrastiveLoss(z, t, c.temperature, batch.same);
       torch::Tensor action = torch::zeros({}, z.options());

@@ -125,8 +125,7 @@ Embeddings Embed(MotionEvaluator& e, const std::vector<FeatureRows>& features) {
     std::memcpy(x[b].data_ptr<float>(), features[b].data(), sizeof(float) * T * kMotionFeatureWidth);
     lengths.push_back(T);
   }
-  const torch::Tensor z = e.EmbedMotions(x, torch::tensor(lengths)).to(torch::kFloat64).contiguous();
-  return Eigen::Map<const Embeddings>(z.data_ptr<double>(), B, z.size(1));
+  return ToEmbeddings(e.EmbedMotions(x, torch::tensor(lengths)));
 }
 
 // The sanity properties of issue 20 on a small trained evaluator: FID of real against itself
