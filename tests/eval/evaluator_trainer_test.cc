@@ -9,10 +9,10 @@
 #include <torch/torch.h>
 
 #include "core/body/body_forward.h"
-#include "core/body/procedural_body.h"
 #include "core/eval/clip_features.h"
 #include "core/eval/embedding_metrics.h"
 #include "core/motion/procedural_motion.h"
+#include "tests/testing/procedural_bodies.h"
 
 namespace smd {
 namespace {
@@ -30,7 +30,7 @@ struct Data {
 const Data& Shared() {
   static const Data* d = [] {
     auto* out = new Data;
-    const BodyModel body = *BuildProceduralBody({.target_vertices = 2000});
+    const BodyModel& body = testing::SharedProceduralBody(2000);
     const BodyModelTensors tensors = *BodyModelTensors::Create(body, c10::Device(c10::kCPU));
     out->skeleton = *BodyFeatureSkeleton(body);
     out->parents = body.parents;

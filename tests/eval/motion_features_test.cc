@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "core/body/body_forward.h"
-#include "core/body/procedural_body.h"
 #include "core/eval/clip_features.h"
 #include "core/motion/procedural_motion.h"
+#include "tests/testing/procedural_bodies.h"
 
 namespace smd {
 namespace {
@@ -22,7 +22,7 @@ struct Fixture {
 // The procedural body; its mean shape's rest joints are the reference skeleton.
 const Fixture& Shared() {
   static const Fixture* f = [] {
-    auto* out = new Fixture{*BuildProceduralBody({.target_vertices = 2000}), nullptr, {}};
+    auto* out = new Fixture{testing::SharedProceduralBody(2000), nullptr, {}};
     out->tensors = std::make_unique<BodyModelTensors>(
         *BodyModelTensors::Create(out->body, c10::Device(c10::kCPU)));
     out->skeleton = *BodyFeatureSkeleton(out->body);
