@@ -88,16 +88,16 @@ absl::Status Run(const TrainEvaluatorArgs& args) {
   if (!args.bvh_dirs.empty() && args.mappings.empty()) {
     return absl::InvalidArgumentError("--bvh-dir needs --mapping FILE.json");
   }
+  std::vector<JointMapping> mappings;
+  for (const std::string& file : args.mappings) {
+    SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(file));
+    mappings.push_back(std::move(mapping));
+  }
   for (const std::string& dir : args.bvh_dirs) {
-    std::vector<JointMapping> mappings;
-    for (const std::string& file : args.mappings) {
-      SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(file));
-      mappings.push_back(std::move(mapping));
-    }
     RetargetOptions o;
     o.drop_first_frame = true;  // the CMU conversions start with a T-pose frame
     SMD_ASSIGN_OR_RETURN(std::unique_ptr<BvhDirectorySource> bvh,
-                         BvhDirectorySource::Create(body, dir, std::move(mappings), args.descriptions, o));
+                         BvhDirectorySource::Create(body, dir, mappings, args.descriptions, o));
     sources.push_back(std::move(bvh));
   }
   std::vector<std::string> actions = ActionNames();
