@@ -14,28 +14,29 @@ namespace smd {
 namespace {
 
 // The dtypes both sides have.
+constexpr std::pair<torch::ScalarType, NpyDtype> kDtypes[] = {
+    {torch::kFloat32, NpyDtype::kFloat32}, {torch::kFloat64, NpyDtype::kFloat64},
+    {torch::kInt32, NpyDtype::kInt32},     {torch::kInt64, NpyDtype::kInt64},
+    {torch::kUInt8, NpyDtype::kUInt8},     {torch::kBool, NpyDtype::kBool}};
+
 bool ToNpy(torch::ScalarType type, NpyDtype* out) {
-  switch (type) {
-    case torch::kFloat32: *out = NpyDtype::kFloat32; return true;
-    case torch::kFloat64: *out = NpyDtype::kFloat64; return true;
-    case torch::kInt32: *out = NpyDtype::kInt32; return true;
-    case torch::kInt64: *out = NpyDtype::kInt64; return true;
-    case torch::kUInt8: *out = NpyDtype::kUInt8; return true;
-    case torch::kBool: *out = NpyDtype::kBool; return true;
-    default: return false;
+  for (const auto& [t, n] : kDtypes) {
+    if (t == type) {
+      *out = n;
+      return true;
+    }
   }
+  return false;
 }
 
 bool ToTorch(NpyDtype type, torch::ScalarType* out) {
-  switch (type) {
-    case NpyDtype::kFloat32: *out = torch::kFloat32; return true;
-    case NpyDtype::kFloat64: *out = torch::kFloat64; return true;
-    case NpyDtype::kInt32: *out = torch::kInt32; return true;
-    case NpyDtype::kInt64: *out = torch::kInt64; return true;
-    case NpyDtype::kUInt8: *out = torch::kUInt8; return true;
-    case NpyDtype::kBool: *out = torch::kBool; return true;
-    default: return false;
+  for (const auto& [t, n] : kDtypes) {
+    if (n == type) {
+      *out = t;
+      return true;
+    }
   }
+  return false;
 }
 
 std::string Describe(c10::IntArrayRef sizes, torch::ScalarType type) {
