@@ -45,7 +45,10 @@ mkdir -p "$fuzz_dir/findings" "$fuzz_dir/logs"
 if [ -d "$shared/cmu-mocap" ]; then
   mkdir -p "$seeds/bvh"
   for d in "$shared/cmu-mocap"/bvh*; do
-    find "$d" -name '*.bvh' 2>/dev/null | sort | head -2 | while read -r f; do
+    # The list is read whole, not cut with `head`: under pipefail, head closing the pipe
+    # while sort still writes kills sort with SIGPIPE and the script with exit 141.
+    mapfile -t clips < <(find "$d" -name '*.bvh' | sort)
+    for f in "${clips[@]:0:2}"; do
       awk '/^Frames:/ { print "Frames: 5"; next }
            m { print; if (++n == 5) exit; next }
            { print }
