@@ -196,21 +196,42 @@ absl::StatusOr<std::vector<torch::Tensor>> GuidedPredictions(ModelBundle& bundle
 absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dynamic,
                                                         const torch::Tensor& shape,
                                                         const GenerateOptions& options) {
+  SMD_ASSIGN_OR_RETURN(std::vector<torch::Tensor> x0,
+                       GenerateBatch(dynamic.unsqueeze(0), shape.unsqueeze(0), options, {options.seed}));
+  return x0[0];
+}
+
+absl::StatusOr<std::vector<torch::Tensor>> MotionGenerator::GenerateBatch(const torch::Tensor& dynamic,
+                                                                          const torch::Tensor& shape,
+                                                                          const GenerateOptions& options,
+                                                                          const std::vector<uint64_t>& seeds) {
   if (options.frames < 1 || options.frames > bundle_->config.max_frames) {
     return absl::InvalidArgumentError(absl::StrCat("frames: must be in [1, ",
                                                    bundle_->config.max_frames, "], got ",
                                                    options.frames));
+  }
+  const int64_t batch = static_cast<int64_t>(seeds.size());
+  if (batch == 0 || dynamic.dim() != 2 || shape.dim() != 2 || dynamic.size(0) != batch ||
+      shape.size(0) != batch) {
+    return absl::InvalidArgumentError(absl::StrCat("GenerateBatch: ", seeds.size(),
+                                                   " seeds need [", seeds.size(), ", D] dynamic and shape "
+                                                   "conditions, got ", dynamic.dim(), "-D and ", shape.dim(), "-D"));
   }
   SMD_RETURN_IF_ERROR(ValidateGuidance(options.guidance));
   SMD_ASSIGN_OR_RETURN(SamplingPlan plan, SamplingPlan::Create(schedule_, options.sampler));
   torch::NoGradGuard no_grad;
   const torch::Device device = bundle_->basis.device();
   const int64_t rows = bundle_->config.k + 2;
-  at::Generator generator = at::make_generator<at::CPUGeneratorImpl>(options.seed);
-  // Drawn [1, F, rows, 3] (the layout the server's scheduler draws too, so a seed gives the
-  // same motion in both).
+  std::vector<at::Generator> generators;
+  for (uint64_t seed : seeds) generators.push_back(at::make_generator<at::CPUGeneratorImpl>(seed));
+  // Each motion's noise drawn [1, F, rows, 3] from its own generator (the layout the
+  // server's scheduler draws too, so a seed gives the same motion in both), then stacked.
   auto noise = [&] {
-    return torch::randn({1, options.frames, rows, 3}, generator, torch::kFloat32)[0].to(device);
+    std::vector<torch::Tensor> draws;
+    for (at::Generator& g : generators) {
+      draws.push_back(torch::randn({1, options.frames, rows, 3}, g, torch::kFloat32)[0]);
+    }
+    return torch::stack(draws).to(device);
   };
   // The noise draws and sampler updates are LibTorch calls too: whatever they throw is a
   // Status here.
@@ -219,14 +240,22 @@ absl::StatusOr<torch::Tensor> MotionGenerator::Generate(const torch::Tensor& dyn
     x = SampleLoop(
         plan, noise(),
         [&](const at::Tensor& x_t, int t) -> absl::StatusOr<at::Tensor> {
-          SMD_ASSIGN_OR_RETURN(std::vector<torch::Tensor> x0_hat,
-                               GuidedPredictions(*bundle_, {{x_t, t, dynamic, shape, options.guidance}}));
-          return x0_hat[0];
+          std::vector<DenoiseItem> items;
+          for (int64_t b = 0; b < batch; ++b) {
+            items.push_back({x_t[b], t, dynamic[b], shape[b], options.guidance});
+          }
+          SMD_ASSIGN_OR_RETURN(std::vector<torch::Tensor> x0_hat, GuidedPredictions(*bundle_, items));
+          return torch::stack(x0_hat);
         },
         noise);
   }));
   SMD_RETURN_IF_ERROR(x.status());
-  return DecodeSample(*bundle_, *x);
+  std::vector<torch::Tensor> motions;
+  for (int64_t b = 0; b < batch; ++b) {
+    SMD_ASSIGN_OR_RETURN(torch::Tensor x0, DecodeSample(*bundle_, (*x)[b]));
+    motions.push_back(std::move(x0));
+  }
+  return motions;
 }
 
 absl::StatusOr<torch::Tensor> DecodeSample(const ModelBundle& bundle, const torch::Tensor& x_n) {

@@ -88,6 +88,14 @@ class MotionGenerator {
   // outside [1, max_frames], bad sampler steps or guidance.
   absl::StatusOr<torch::Tensor> Generate(const torch::Tensor& dynamic, const torch::Tensor& shape,
                                          const GenerateOptions& options);
+  // Many motions of options.frames frames at once, each sampler step one batched forward
+  // (GuidedPredictions): dynamic [B, latent], shape [B, shape_dim], seeds [B] (options.seed
+  // is not read). Element b is x0 [F, k + 2, 3] of Generate(dynamic[b], shape[b], options
+  // with seed seeds[b]), up to float rounding: each motion draws its noise from its own
+  // generator. Generate's errors, and INVALID_ARGUMENT if the batch sizes differ or are 0.
+  absl::StatusOr<std::vector<torch::Tensor>> GenerateBatch(const torch::Tensor& dynamic, const torch::Tensor& shape,
+                                                           const GenerateOptions& options,
+                                                           const std::vector<uint64_t>& seeds);
 
   const NoiseSchedule& schedule() const { return schedule_; }
 

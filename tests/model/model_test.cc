@@ -220,6 +220,35 @@ TEST(GuidedPredictions, EachItemOfAMixedBatchEqualsItsPredictionAlone) {
   }
 }
 
+// A batch is its motions made one at a time: each has its own seed's noise, DDPM's
+// fresh noise on every step included, and the other motions in the batch do not change it.
+TEST(MotionGenerator, BatchMatchesOneAtATime) {
+  torch::manual_seed(5);
+  ModelBundle bundle = TinyBundle();
+  MotionGenerator gen(&bundle);
+  torch::Tensor z_s = *gen.ShapeEmbedding(bundle.body.TemplateMesh().vertices);
+  torch::Tensor z_d = *gen.TextEmbeddings({"a person walks forward", "a person jumps", "a person waves"});
+  GenerateOptions o;
+  o.frames = 10;
+  for (SamplerKind kind : {SamplerKind::kDdim, SamplerKind::kDdpm}) {
+    o.sampler = {kind, 4};
+    const std::vector<uint64_t> seeds = {3, 4, 3};
+    std::vector<torch::Tensor> batch = *gen.GenerateBatch(z_d, z_s.expand({3, -1}), o, seeds);
+    ASSERT_EQ(batch.size(), 3u);
+    for (int b = 0; b < 3; ++b) {
+      o.seed = seeds[b];
+      torch::Tensor alone = *gen.Generate(z_d[b], z_s, o);
+      EXPECT_LT((batch[b] - alone).abs().max().item<float>(), 1e-4f) << SamplerKindName(kind) << " motion " << b;
+    }
+    // Different texts, same seed: different motions.
+    EXPECT_GT((batch[0] - batch[2]).abs().max().item<float>(), 1e-3f);
+  }
+  EXPECT_EQ(gen.GenerateBatch(z_d, z_s.expand({3, -1}), o, {1, 2}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(gen.GenerateBatch(z_d, z_s.expand({3, -1}), o, {}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(MotionGenerator, SameSeedSameMotionAndWorldSpaceOutput) {
   torch::manual_seed(5);
   ModelBundle bundle = TinyBundle();
