@@ -27,11 +27,13 @@ namespace smd {
 
 struct EvaluatorConfig {
   int feature_dim = 263;     // core/eval/motion_features.h's kMotionFeatureWidth
-  int movement_width = 256;  // convolution channels and movement code width
-  int motion_hidden = 256;   // GRU width per direction
-  int word_dim = 128;
-  int text_hidden = 256;
-  int embedding = 256;
+  // Half of Guo et al.'s widths: smd's data is far smaller than HumanML3D, and these keep
+  // the shipped file at a few MB and 1,000 motions' embedding within seconds on 2 cores.
+  int movement_width = 128;  // convolution channels and movement code width
+  int motion_hidden = 128;   // GRU width per direction
+  int word_dim = 64;
+  int text_hidden = 128;
+  int embedding = 128;
   int max_words = 32;
   int vocabulary_size = 2;   // TextVocabulary::size(): pad and unknown at least
   int num_actions = 1;
