@@ -28,6 +28,12 @@ foreach(layer_dir ${SMD_TEST_LAYERS})
     target_compile_definitions(smd_${layer}_tests PRIVATE SMD_CLIENT_BINARY="$<TARGET_FILE:smd-client>")
     add_dependencies(smd_${layer}_tests smd-client)
   endif()
+  if(layer STREQUAL "tools")
+    # The smd command-line tool run as users run it.
+    target_link_libraries(smd_${layer}_tests PRIVATE nlohmann_json::nlohmann_json)
+    target_compile_definitions(smd_${layer}_tests PRIVATE SMD_BINARY="$<TARGET_FILE:smd>")
+    add_dependencies(smd_${layer}_tests smd)
+  endif()
   # Tests find ../shared/data through SMD_SHARED_DATA (set here, overridable at run time).
   target_compile_definitions(smd_${layer}_tests PRIVATE
     SMD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

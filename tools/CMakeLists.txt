@@ -7,6 +7,8 @@ add_executable(smd
   smd/train_command.cc
   smd/generate_command.cc
   smd/eval_command.cc
+  smd/eval_motion_command.cc
+  smd/eval_motion_report.cc
   smd/train_evaluator_command.cc
 )
 target_link_libraries(smd PRIVATE smd_core CLI11::CLI11)

@@ -11,17 +11,21 @@ absl::StatusOr<FeatureSkeleton> BodyFeatureSkeleton(const BodyModel& body) {
   return MakeFeatureSkeleton(body.parents, FeatureRows(rest));
 }
 
-absl::StatusOr<FeatureRows> ClipJointPositions(const BodyModel& body, const BodyModelTensors& tensors,
-                                               const MotionClip& clip) {
-  SMD_ASSIGN_OR_RETURN(PosedClip posed, PoseClip(tensors, clip));
-  const int frames = posed.num_frames(), J = body.num_joints(), N = body.num_vertices();
+FeatureRows RegressedJoints(const BodyModel& body, const FrameBatch& vertices) {
+  const int frames = static_cast<int>(vertices.rows()), J = body.num_joints(), N = body.num_vertices();
   FeatureRows joints(frames, 3 * J);
   using Mesh3 = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
   for (int f = 0; f < frames; ++f) {
-    const Mesh3 j = body.j_regressor * Eigen::Map<const Mesh3>(posed.vertices.row(f).data(), N, 3);
+    const Mesh3 j = body.j_regressor * Eigen::Map<const Mesh3>(vertices.row(f).data(), N, 3);
     joints.row(f) = Eigen::Map<const Eigen::RowVectorXf>(j.data(), 3 * J);
   }
   return joints;
+}
+
+absl::StatusOr<FeatureRows> ClipJointPositions(const BodyModel& body, const BodyModelTensors& tensors,
+                                               const MotionClip& clip) {
+  SMD_ASSIGN_OR_RETURN(PosedClip posed, PoseClip(tensors, clip));
+  return RegressedJoints(body, posed.vertices);
 }
 
 absl::StatusOr<FeatureRows> ClipFeatures(const BodyModel& body, const BodyModelTensors& tensors,

@@ -16,12 +16,17 @@
 #include "core/eval/motion_features.h"
 #include "core/motion/mesh_motion.h"
 #include "core/motion/motion_clip.h"
+#include "core/spectral/transform.h"
 
 namespace smd {
 
 // The body's rest joints (its regressor applied to its template) as the reference skeleton
 // that motions are retargeted onto. MakeFeatureSkeleton's errors.
 absl::StatusOr<FeatureSkeleton> BodyFeatureSkeleton(const BodyModel& body);
+
+// The joints [F, 3J] regressed (body.j_regressor) from meshes [F, N * 3] of `body`.
+// REQUIRES: N the body's vertex count.
+FeatureRows RegressedJoints(const BodyModel& body, const FrameBatch& vertices);
 
 // The joints [F, 3J] regressed (body.j_regressor) from the clip's meshes posed on `body`
 // with the clip's shape. PoseClip's errors (core/data/canonical_motion.h).

@@ -1,5 +1,6 @@
 #include "core/eval/evaluator_file.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <nlohmann/json.hpp>
@@ -50,6 +51,32 @@ absl::Status Expect(bool ok, const std::string& source, const std::string& what)
 torch::Tensor MotionEvaluator::EmbedMotions(const torch::Tensor& features, const torch::Tensor& lengths) {
   torch::NoGradGuard no_grad;
   return motion->Embed(movement->Encode(Normalize(features, lengths)), MovementLengths(lengths));
+}
+
+torch::Tensor MotionEvaluator::EmbedFeatureRows(const std::vector<FeatureRows>& motions, int batch) {
+  std::vector<torch::Tensor> out;
+  for (size_t first = 0; first < motions.size(); first += static_cast<size_t>(batch)) {
+    const size_t last = std::min(motions.size(), first + static_cast<size_t>(batch));
+    int64_t longest = 0;
+    std::vector<int64_t> lengths;
+    for (size_t i = first; i < last; ++i) {
+      lengths.push_back(motions[i].rows() / kMovementStride * kMovementStride);
+      longest = std::max(longest, lengths.back());
+    }
+    torch::Tensor features = torch::zeros({static_cast<int64_t>(last - first), longest, kMotionFeatureWidth});
+    for (size_t i = first; i < last; ++i) {
+      std::memcpy(features[static_cast<int64_t>(i - first)].data_ptr<float>(), motions[i].data(),
+                  sizeof(float) * lengths[i - first] * kMotionFeatureWidth);
+    }
+    out.push_back(EmbedMotions(features, torch::tensor(lengths, torch::kInt64)));
+  }
+  if (out.empty()) return torch::zeros({0, config.embedding}, torch::TensorOptions().device(device()));
+  return torch::cat(out);
+}
+
+torch::Tensor MotionEvaluator::Classify(const torch::Tensor& embeddings) {
+  torch::NoGradGuard no_grad;
+  return classifier->Logits(embeddings.to(device())).argmax(1);
 }
 
 torch::Tensor MotionEvaluator::Normalize(const torch::Tensor& features, const torch::Tensor& lengths) const {

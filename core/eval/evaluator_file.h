@@ -47,6 +47,13 @@ struct MotionEvaluator {
   // each row's length (the padding the movement encoder was trained with), on the
   // evaluator's device.
   torch::Tensor Normalize(const torch::Tensor& features, const torch::Tensor& lengths) const;
+  // The same for motions of different lengths, each [T_i, D] (T_i >= kMovementStride):
+  // padded into one batch, each cut to its first T_i rounded down to kMovementStride
+  // frames, embedded `batch` at a time -> [motions, E] on the evaluator's device.
+  // REQUIRES: every width kMotionFeatureWidth, every T_i >= kMovementStride.
+  torch::Tensor EmbedFeatureRows(const std::vector<FeatureRows>& motions, int batch = 256);
+  // The classifier's most likely action index [B] int64 for unit embeddings [B, E]. No gradient.
+  torch::Tensor Classify(const torch::Tensor& embeddings);
   // -> unit embeddings [texts, E], tokenised as the model's text encoder does. No gradient.
   torch::Tensor EmbedTexts(const std::vector<std::string>& texts);
   // The token ids [texts, max_words] int64 (0-padded) on the evaluator's device.

@@ -271,6 +271,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--json", args->json, "also write the results as JSON");
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
   cmd->callback([args, exit_code] { ReportStatus(RunEval(*args), exit_code); });
+  AddEvalMotionCommand(*eval, exit_code);
 }
 
 }  // namespace smd::tools

@@ -1,0 +1,91 @@
+#include "core/eval/eval_clips.h"
+
+#include "absl/strings/str_cat.h"
+#include "core/data/canonical_motion.h"
+#include "core/data/procedural_source.h"
+#include "core/eval/clip_features.h"
+#include "core/eval/evaluator_networks.h"
+#include "core/eval/ground_speed.h"
+#include "core/util/status_macros.h"
+#include "core/util/torch_status.h"
+
+namespace smd {
+namespace {
+
+MotionClip FirstFrames(MotionClip clip, int frames) {
+  clip.root_translation = RowMatrixXf(clip.root_translation.topRows(frames));
+  clip.joint_rotations = RowMatrixXf(clip.joint_rotations.topRows(frames));
+  return clip;
+}
+
+// The canonical coefficients [F, k, 3] (CPU) of the root-removed meshes.
+absl::StatusOr<torch::Tensor> CanonicalCoefficients(const PosedClip& posed, const torch::Tensor& basis) {
+  SMD_ASSIGN_OR_RETURN(CanonicalFrames canon, CanonicaliseFrames(posed));
+  torch::Tensor c;
+  SMD_RETURN_IF_ERROR(TorchCall("coefficients", [&] {
+    torch::NoGradGuard no_grad;
+    const int64_t F = canon.num_frames(), N = basis.size(0);
+    torch::Tensor v = torch::from_blob(canon.vertices.data(), {F, N, 3}, torch::kFloat32).to(basis.device());
+    c = torch::einsum("nk,fnc->fkc", {basis, v}).to(torch::kCPU).contiguous();
+  }));
+  return c;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body, const BodyModelTensors& tensors,
+                                                          const FeatureSkeleton& skeleton, Split split,
+                                                          const EvalClipOptions& options,
+                                                          const EvalModelBody* model) {
+  if (options.subjects < 1 || options.clips_per_action < 1 || options.frames < 2 * kMovementStride ||
+      options.max_clips < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "evaluation clips: subjects and clips per action must be >= 1, frames >= ", 2 * kMovementStride,
+        ", max clips >= 0; got ", options.subjects, ", ", options.clips_per_action, ", ", options.frames, ", ",
+        options.max_clips));
+  }
+  const ProceduralMotionSource source(body, {.num_subjects = options.subjects,
+                                             .clips_per_action = options.clips_per_action,
+                                             .seed = options.seed});
+  // Which library clips: those of the split's subjects that are long enough, thinned
+  // evenly to max_clips. The subject is known before posing, so the split costs nothing.
+  std::vector<MotionClip> chosen;
+  for (int64_t i = 0; i < source.num_clips(); ++i) {
+    SMD_ASSIGN_OR_RETURN(MotionClip clip, source.Clip(i));
+    if (AssignSplit(clip.subject, SplitRatios{}) != split || clip.captions.empty() ||
+        clip.num_frames() < options.frames) {
+      continue;
+    }
+    chosen.push_back(std::move(clip));
+  }
+  if (options.max_clips > 0 && static_cast<int>(chosen.size()) > options.max_clips) {
+    std::vector<MotionClip> thinned;
+    for (int i = 0; i < options.max_clips; ++i) {
+      thinned.push_back(std::move(chosen[static_cast<size_t>(i) * chosen.size() / options.max_clips]));
+    }
+    chosen = std::move(thinned);
+  }
+  std::vector<EvalClip> clips;
+  for (const MotionClip& whole : chosen) {
+    const MotionClip clip = FirstFrames(whole, options.frames);
+    SMD_ASSIGN_OR_RETURN(PosedClip posed, PoseClip(tensors, clip));
+    EvalClip e;
+    e.id = clip.id;
+    e.action = clip.action;
+    e.captions = clip.captions;
+    e.shape = Eigen::Map<const Eigen::VectorXf>(clip.shape.data(), static_cast<Eigen::Index>(clip.shape.size()));
+    e.fps = clip.fps;
+    e.joints = RegressedJoints(body, posed.vertices);
+    SMD_ASSIGN_OR_RETURN(e.features, MotionFeatures(e.joints, clip.fps, body.parents, skeleton,
+                                                    absl::StrCat("clip ", clip.id)));
+    e.ground_speed = GroundSpeed(clip.root_translation, clip.fps);
+    if (model != nullptr) {
+      SMD_ASSIGN_OR_RETURN(e.physical, ComputePhysicalMetrics(posed.vertices, body.num_vertices(), model->feet));
+      SMD_ASSIGN_OR_RETURN(e.coefficients, CanonicalCoefficients(posed, model->basis));
+    }
+    clips.push_back(std::move(e));
+  }
+  return clips;
+}
+
+}  // namespace smd

@@ -1,0 +1,82 @@
+// `smd eval motion` as users run it: the real smd binary on the bundled model and
+// evaluator, with few motions and few steps so that it runs in about a minute; its JSON
+// read back and its HTML report opened in Chromium (web/test/eval-report-test.mjs).
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "tests/testing/temp_directory.h"
+
+namespace smd {
+namespace {
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(SmdEvalMotion, ReportsEveryRowWithRealAsTheCeilingAndItsHtmlOpensInChromium) {
+  const std::string source = SMD_SOURCE_DIR;
+  const std::string dir = testing::MakeTempDirectory("smd_eval_motion");
+  const std::string command = absl::StrCat(
+      SMD_BINARY, " eval motion --model ", source, "/models/smd-default.smdmodel --evaluator ", source,
+      "/models/smd-evaluator.smdeval --motions 32 --repeats 2 --mm-texts 2 --mm-generations 2",
+      " --sampler ddim-2 --sampler ddim-4 --grid-dynamic 0.5,1.5 --grid-shape 0.7 --no-progress",
+      " --json ", dir, "/eval.json --html ", dir, "/eval.html > ", dir, "/table.txt 2>&1");
+  const int status = std::system(command.c_str());
+  const std::string table = ReadAll(dir + "/table.txt");
+  std::printf("%s\n", table.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << table;
+  EXPECT_NE(table.find("Real"), std::string::npos);
+
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(dir + "/eval.json"));
+  // Real, ddim-2 and ddim-4 at the bundle's guidance, and the 2 x 1 grid at ddim-2.
+  ASSERT_EQ(j["rows"].size(), 5u) << j.dump(2);
+  const nlohmann::json& real = j["rows"][0];
+  EXPECT_TRUE(real["real"].get<bool>());
+  for (const nlohmann::json& row : j["rows"]) {
+    SCOPED_TRACE(row["label"].get<std::string>());
+    EXPECT_GE(row["fid"]["mean"].get<double>(), 0);
+    for (const nlohmann::json& top : row["r_precision"]) {
+      EXPECT_GE(top["mean"].get<double>(), 0);
+      EXPECT_LE(top["mean"].get<double>(), 1);
+    }
+    EXPECT_GT(row["diversity"]["mean"].get<double>(), 0);
+    EXPECT_GT(row["joint_speed_m_per_s"]["max"].get<double>(), 0);
+    if (!row["real"].get<bool>()) {
+      // Two steps of DDIM are far from real motion: the evaluator must see it.
+      EXPECT_GT(row["fid"]["mean"].get<double>(), real["fid"]["mean"].get<double>());
+      EXPECT_TRUE(row.contains("multimodality"));
+    }
+  }
+  // The evaluator recognises real motion's actions and retrieves its captions far above chance (3/32).
+  EXPECT_GT(real["action_accuracy"]["mean"].get<double>(), 0.9);
+  EXPECT_GT(real["r_precision"][2]["mean"].get<double>(), 0.5);
+
+  const std::string web = source + "/web";
+  const std::string chromium = "/usr/bin/chromium";
+  for (const std::string& needed : {web + "/node_modules/playwright-core", chromium}) {
+    if (std::filesystem::exists(needed)) continue;
+    if (std::getenv("CI") != nullptr) FAIL() << needed << " is missing (scripts/install-deps.sh installs it)";
+    GTEST_SKIP() << needed << " is missing (run scripts/install-deps.sh)";
+  }
+  const std::string browser = absl::StrCat("node ", web, "/test/eval-report-test.mjs ", dir, "/eval.html ", dir,
+                                           " 5 ", chromium, " > ", dir, "/browser.json 2>&1");
+  const int browser_status = std::system(browser.c_str());
+  const std::string checks = ReadAll(dir + "/browser.json");
+  std::printf("%s\nscreenshot in %s\n", checks.c_str(), dir.c_str());
+  ASSERT_TRUE(WIFEXITED(browser_status)) << checks;
+  EXPECT_EQ(WEXITSTATUS(browser_status), 0) << checks;
+}
+
+}  // namespace
+}  // namespace smd
