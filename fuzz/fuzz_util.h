@@ -2,6 +2,7 @@
 //
 //   SMD_FUZZ_CHECK(mesh->num_faces() > 0, "a parsed mesh has faces");
 //   std::string bytes = WithCrc32(payload);   // so mutations get past the checksum
+//   std::string file = InArrayFileEnvelope(kModelBundleMagic, kModelBundleVersion, payload);
 //
 // A failed SMD_FUZZ_CHECK is a finding: the parser accepted input that breaks its own
 // header contract. It prints the message and aborts, which libFuzzer records as a crash.
@@ -14,7 +15,10 @@
 #include <cstring>
 #include <string>
 
+#include <unistd.h>
+
 #include "absl/strings/string_view.h"
+#include "core/util/byte_io.h"
 #include "core/util/checksum.h"
 
 #define SMD_FUZZ_CHECK(cond, what)                                                    \
@@ -50,6 +54,26 @@ inline std::string BinaryInput(const uint8_t* data, size_t size) {
   if (size == 0) return std::string();
   absl::string_view rest = AsText(data + 1, size - 1);
   return (data[0] & 1) ? WithCrc32(rest) : std::string(rest);
+}
+
+// `payload` in the envelope of an array file (core/util/array_file.h: magic, version,
+// payload size, payload, CRC-32 of all before it), so that mutations of the payload reach
+// the arrays and the loader's consistency checks.
+inline std::string InArrayFileEnvelope(absl::string_view magic, uint32_t version, absl::string_view payload) {
+  ByteWriter w;
+  w.PutRaw(magic.data(), magic.size());
+  w.PutU32(version);
+  w.PutU64(payload.size());
+  w.PutRaw(payload.data(), payload.size());
+  w.PutU32(Crc32(w.bytes().data(), w.size()));
+  return w.Release();
+}
+
+// This process's temporary file for loaders that take a path: $TMPDIR (or /tmp)/smd-TAG-PID.bin.
+inline std::string TempFilePath(absl::string_view tag) {
+  const char* dir = std::getenv("TMPDIR");
+  return std::string(dir != nullptr ? dir : "/tmp") + "/smd-" + std::string(tag) + "-" + std::to_string(getpid()) +
+         ".bin";
 }
 
 }  // namespace smd::fuzz

@@ -2,6 +2,7 @@
 //
 //   build-fuzz/fuzz/make_model_seeds OUT_DIR
 //
+// evaluator: a tiny untrained motion evaluator, likewise.
 // model_bundle: a tiny untrained bundle and shape model on the synthetic 162-vertex test
 // body (tests/testing/synthetic_body.h), as payloads and whole files behind the fuzzer's mode byte
 // (model_bundle_fuzzer.cc). generate_request: GenerateMotionRequest bytes of the kinds
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/eval/evaluator_file.h"
 #include "core/model/model_bundle.h"
 #include "core/spectral/spectral_basis.h"
 #include "core/spectral/tensor_transform.h"
@@ -108,6 +110,36 @@ int main(int argc, char** argv) {
   WriteModelSeeds("tiny.smdshape", tmp + ".smdshape", 2);
   std::filesystem::remove(tmp + ".smdmodel");
   std::filesystem::remove(tmp + ".smdshape");
+
+  // A tiny untrained evaluator, as both fuzzer modes (evaluator_fuzzer.cc).
+  smd::EvaluatorConfig ec;
+  ec.movement_width = 8;
+  ec.motion_hidden = 8;
+  ec.word_dim = 4;
+  ec.text_hidden = 8;
+  ec.embedding = 8;
+  ec.max_words = 8;
+  smd::TextVocabulary words = smd::TextVocabulary::Build({"a person walks forward", "a person runs"});
+  ec.vocabulary_size = static_cast<int>(words.size());
+  ec.num_actions = 2;
+  smd::FeatureRows rest(smd::kFeatureJoints, 3);
+  for (int j = 0; j < smd::kFeatureJoints; ++j) rest.row(j) << 0.01f * j, 1.0f - 0.04f * j, 0.02f * (j % 3);
+  absl::StatusOr<smd::FeatureSkeleton> skeleton = smd::MakeFeatureSkeleton(smd::FeatureSkeletonParents(), rest);
+  if (!skeleton.ok()) return Fail(skeleton.status());
+  absl::StatusOr<smd::MotionEvaluator> evaluator =
+      smd::NewMotionEvaluator(ec, std::move(words), {"walk", "run"}, *skeleton, torch::kCPU);
+  if (!evaluator.ok()) return Fail(evaluator.status());
+  if (absl::Status s = smd::SaveMotionEvaluator(*evaluator, tmp + ".smdeval"); !s.ok()) return Fail(s);
+  if (absl::StatusOr<smd::MotionEvaluator> e = smd::LoadMotionEvaluator(tmp + ".smdeval", torch::kCPU); !e.ok()) {
+    return Fail(e.status());
+  }
+  {
+    const std::string file = ReadAll(tmp + ".smdeval");
+    const size_t header = 8 + 4 + 8;
+    Write("evaluator", "tiny.smdeval.payload", std::string(1, 1) + file.substr(header, file.size() - header - 4));
+    Write("evaluator", "tiny.smdeval.file", std::string(1, 0) + file);
+  }
+  std::filesystem::remove(tmp + ".smdeval");
 
   smd::v1::GenerateMotionRequest walk;
   walk.set_request_id("walk-1");

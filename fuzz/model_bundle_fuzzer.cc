@@ -11,39 +11,19 @@
 // Not reached in practice: a bundle's external text encoder (config external_text_dim > 0),
 // a TorchScript program that LibTorch compiles. The seeds carry none, and a program from a
 // crafted file is code from an untrusted source whatever its parser does.
-#include <cstdlib>
-
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
 
 #include "core/model/model_bundle.h"
-#include "core/util/byte_io.h"
-#include "core/util/checksum.h"
 #include "fuzz/fuzz_util.h"
 
 namespace {
 
 const std::string& TempPath() {
-  static const std::string* path = [] {
-    const char* dir = std::getenv("TMPDIR");
-    return new std::string(std::string(dir != nullptr ? dir : "/tmp") + "/smd-model-fuzz-" +
-                           std::to_string(getpid()) + ".bin");
-  }();
+  static const std::string* path = new std::string(smd::fuzz::TempFilePath("model-fuzz"));
   return *path;
-}
-
-std::string Wrapped(absl::string_view magic, uint32_t version, absl::string_view payload) {
-  smd::ByteWriter w;
-  w.PutRaw(magic.data(), magic.size());
-  w.PutU32(version);
-  w.PutU64(payload.size());
-  w.PutRaw(payload.data(), payload.size());
-  w.PutU32(smd::Crc32(w.bytes().data(), w.size()));
-  return w.Release();
 }
 
 }  // namespace
@@ -55,8 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const absl::string_view rest = smd::fuzz::AsText(data + 1, size - 1);
   const std::string bytes =
       !wrap ? std::string(rest)
-            : shape ? Wrapped(smd::kShapeModelMagic, smd::kShapeModelVersion, rest)
-                    : Wrapped(smd::kModelBundleMagic, smd::kModelBundleVersion, rest);
+            : shape ? smd::fuzz::InArrayFileEnvelope(smd::kShapeModelMagic, smd::kShapeModelVersion, rest)
+                    : smd::fuzz::InArrayFileEnvelope(smd::kModelBundleMagic, smd::kModelBundleVersion, rest);
   {
     std::ofstream out(TempPath(), std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

@@ -1,4 +1,4 @@
-# The model-bundle and request fuzzers (included from fuzz/CMakeLists.txt). They need the
+# The model-bundle, evaluator and request fuzzers (included from fuzz/CMakeLists.txt). They need the
 # networks, the body and the sampler: the loader, the archive wrapper, the request
 # validator and what they call, compiled here with the same instrumentation as the parsers
 # (about 25 more translation units, most with LibTorch headers), plus smd.v1's messages
@@ -39,6 +39,10 @@ add_library(smd_fuzz_model OBJECT
   ${SMD_ROOT}/core/spectral/tensor_transform.cc
   ${SMD_ROOT}/core/spectral/transform.cc
   ${SMD_ROOT}/core/util/torch_status.cc
+  ${SMD_ROOT}/core/eval/evaluator_file.cc
+  ${SMD_ROOT}/core/eval/evaluator_networks.cc
+  ${SMD_ROOT}/core/eval/motion_features.cc
+  ${SMD_ROOT}/core/eval/embedding_metrics.cc
   ${SMD_ROOT}/server/request_validation.cc
   ${SMD_FUZZ_PROTO_OUT}/smd/v1/smd.pb.cc)
 target_include_directories(smd_fuzz_model PUBLIC ${SMD_FUZZ_PROTO_OUT})
@@ -49,6 +53,7 @@ target_link_libraries(smd_fuzz_model PUBLIC
   ${LAPACKE_LIBRARY} ${BLAS_LIBRARIES} ${CMAKE_DL_LIBS})
 smd_add_fuzzer(model_bundle_fuzzer model_bundle_fuzzer.cc LIBS smd_fuzz_model)
 smd_add_fuzzer(generate_request_fuzzer generate_request_fuzzer.cc LIBS smd_fuzz_model)
+smd_add_fuzzer(evaluator_fuzzer evaluator_fuzzer.cc LIBS smd_fuzz_model)
 target_compile_definitions(generate_request_fuzzer PRIVATE SMD_SOURCE_DIR="${SMD_ROOT}")
 add_executable(make_model_seeds make_model_seeds.cc)
 target_compile_options(make_model_seeds PRIVATE ${SMD_FUZZ_SANITIZE})
