@@ -47,23 +47,25 @@ absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body,
   const ProceduralMotionSource source(body, {.num_subjects = options.subjects,
                                              .clips_per_action = options.clips_per_action,
                                              .seed = options.seed});
-  // Which library clips: those of the split's subjects that are long enough, thinned
-  // evenly to max_clips. The subject is known before posing, so the split costs nothing.
-  std::vector<MotionClip> chosen;
+  // Which library clips: those of the split's subjects, thinned evenly to max_clips. The
+  // library is subject-major, so the subject is known before a clip is generated.
+  const int64_t per_subject = source.num_clips() / options.subjects;
+  std::vector<int64_t> indices;
   for (int64_t i = 0; i < source.num_clips(); ++i) {
-    SMD_ASSIGN_OR_RETURN(MotionClip clip, source.Clip(i));
-    if (AssignSplit(clip.subject, SplitRatios{}) != split || clip.captions.empty() ||
-        clip.num_frames() < options.frames) {
-      continue;
+    if (AssignSplit(ProceduralMotionSource::SubjectId(static_cast<int>(i / per_subject)), SplitRatios{}) == split) {
+      indices.push_back(i);
     }
-    chosen.push_back(std::move(clip));
   }
-  if (options.max_clips > 0 && static_cast<int>(chosen.size()) > options.max_clips) {
-    std::vector<MotionClip> thinned;
-    for (int i = 0; i < options.max_clips; ++i) {
-      thinned.push_back(std::move(chosen[static_cast<size_t>(i) * chosen.size() / options.max_clips]));
-    }
-    chosen = std::move(thinned);
+  if (options.max_clips > 0 && static_cast<int64_t>(indices.size()) > options.max_clips) {
+    std::vector<int64_t> thinned;
+    for (int i = 0; i < options.max_clips; ++i) thinned.push_back(indices[i * indices.size() / options.max_clips]);
+    indices = std::move(thinned);
+  }
+  std::vector<MotionClip> chosen;
+  for (int64_t i : indices) {
+    SMD_ASSIGN_OR_RETURN(MotionClip clip, source.Clip(i));
+    if (clip.captions.empty() || clip.num_frames() < options.frames) continue;
+    chosen.push_back(std::move(clip));
   }
   std::vector<EvalClip> clips;
   for (const MotionClip& whole : chosen) {

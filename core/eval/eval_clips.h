@@ -47,7 +47,9 @@ struct EvalClipOptions {
   int clips_per_action = 1;
   uint64_t seed = 1;          // the evaluator's training library (smd train-evaluator --seed)
   int frames = 60;            // every clip is cut to its first `frames` frames; shorter ones are left out
-  int max_clips = 0;          // > 0: at most this many, spread evenly over the library's order
+  // > 0: at most this many, spread evenly over the library's order (fewer if some are
+  // shorter than `frames`).
+  int max_clips = 0;
 };
 
 // What a model's output is measured with: its basis [N, k] (any device) and foot vertices.

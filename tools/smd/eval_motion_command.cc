@@ -209,6 +209,16 @@ void FillDraws(const std::vector<Draw>& draws, MotionEvalRow* row) {
   row->action_fid = Over(draws, &Draw::action_fid);
 }
 
+// A row's figures from its draws, its pooled motions and its shape consistency.
+void FinishRow(const std::vector<Draw>& draws, const Pooled& pooled, const ShapeConsistencyMeter& meter,
+               MotionEvalRow* row) {
+  FillDraws(draws, row);
+  pooled.Fill(row);
+  const ShapeConsistency sc = meter.Result();
+  row->shape_within_mm = sc.within_mm.mean;
+  row->shape_target_mm = sc.target_mm.mean;
+}
+
 // R-precision, MM-Dist and Diversity of motions against their texts (R-precision NaN with
 // fewer than 32 pairs: it needs one whole batch).
 absl::Status TextMetrics(const Embeddings& motions, const Embeddings& texts, uint32_t seed, Draw* d) {
@@ -315,6 +325,16 @@ absl::Status Run(const EvalMotionArgs& args) {
   report.train_clips = static_cast<int>(train.size());
   report.repeats = args.repeats;
 
+  // The bodies: each test clip's shape in a T-pose, and pelvis-centred for shape consistency.
+  std::vector<Vertices> targets;
+  std::vector<torch::Tensor> centred_targets;
+  for (const EvalClip& c : test) {
+    SMD_ASSIGN_OR_RETURN(Vertices t, PoseVertices(tensors, c.shape, TPose(body.num_joints())));
+    torch::Tensor v = torch::from_blob(t.data(), {t.rows(), 3}, torch::kFloat32).clone().to(device);
+    centred_targets.push_back(v - bundle.body.joint_regressor[0].matmul(v));
+    targets.push_back(std::move(t));
+  }
+
   // Real.
   {
     MotionEvalRow row;
@@ -334,36 +354,21 @@ absl::Status Run(const EvalMotionArgs& args) {
       d.accuracy = Recognition(evaluator, embeddings, all, r == 0 ? &pooled : nullptr);
       d.action_fid = d.fid;
     }
-    for (const EvalClip& c : test) {
+    for (size_t i = 0; i < test.size(); ++i) {
+      const EvalClip& c = test[i];
       SMD_RETURN_IF_ERROR(pooled.Add(c.physical, c.joints, c.fps));
       auto& s = pooled.speed[c.action];
       s.first += c.ground_speed;
       ++s.second;
-      SMD_ASSIGN_OR_RETURN(Vertices target, PoseVertices(tensors, c.shape, TPose(body.num_joints())));
-      torch::Tensor v = torch::from_blob(target.data(), {target.rows(), 3}, torch::kFloat32).clone().to(device);
-      meter.Add(c.coefficients.to(device), v - bundle.body.joint_regressor[0].matmul(v));
+      meter.Add(c.coefficients.to(device), centred_targets[i]);
     }
-    pooled.Fill(&row);
-    const ShapeConsistency sc = meter.Result();
-    row.shape_within_mm = sc.within_mm.mean;
-    row.shape_target_mm = sc.target_mm.mean;
-    FillDraws(draws, &row);
+    FinishRow(draws, pooled, meter, &row);
     report.rows.push_back(std::move(row));
   }
 
-  // The bodies: each test clip's shape in a T-pose, embedded once.
+  // The generator's inputs for the bodies: each test clip's shape in a T-pose, embedded once.
   MotionGenerator generator(&bundle);
-  std::vector<Vertices> targets;
-  for (const EvalClip& c : test) {
-    SMD_ASSIGN_OR_RETURN(Vertices v, PoseVertices(tensors, c.shape, TPose(body.num_joints())));
-    targets.push_back(std::move(v));
-  }
   SMD_ASSIGN_OR_RETURN(torch::Tensor shapes, generator.ShapeEmbeddings(targets));
-  std::vector<torch::Tensor> centred_targets;  // pelvis-centred, for shape consistency
-  for (Vertices& t : targets) {
-    torch::Tensor v = torch::from_blob(t.data(), {t.rows(), 3}, torch::kFloat32).clone().to(device);
-    centred_targets.push_back(v - bundle.body.joint_regressor[0].matmul(v));
-  }
   std::vector<std::string> action_names;
   for (const EvalClip* c : with_action) action_names.push_back(c->action);
   SMD_ASSIGN_OR_RETURN(torch::Tensor action_dynamic,
@@ -472,11 +477,7 @@ absl::Status Run(const EvalMotionArgs& args) {
       row.evaluation_seconds += std::chrono::duration<double>(Clock::now() - generated).count();
     }
     bar.Finish();
-    pooled.Fill(&row);
-    const ShapeConsistency sc = meter.Result();
-    row.shape_within_mm = sc.within_mm.mean;
-    row.shape_target_mm = sc.target_mm.mean;
-    FillDraws(draws, &row);
+    FinishRow(draws, pooled, meter, &row);
     report.rows.push_back(std::move(row));
   }
 
