@@ -8,6 +8,9 @@
 #   5. export one of its motions as an OBJ sequence;
 #   6. with the bundled default model (models/smd-default.smdmodel), generate "a person
 #      walks forward" for the random body of step 2, as an OBJ sequence and an .npz;
+#   6b. score the bundled model with the bundled evaluator (smd eval motion: FID,
+#      R-precision, diversity, action accuracy, physical metrics and smoothness, beside a
+#      Real row), as a table and an HTML report;
 #   7. serve that model with smd-server, call it from an independent gRPC client (Python
 #      stubs generated from proto/: health, reflection, 4 concurrent generations);
 #   8. with smd-client: check health, generate "a person walks forward" for the random
@@ -37,6 +40,10 @@ mkdir -p out
   --text "a person walks forward" --frames 80 --seed 1 --out out/walk/
 "$smd" generate --model models/smd-default.smdmodel --mesh out/body-random-tpose.obj \
   --action jumping_jacks --frames 80 --seed 2 --out out/jumping-jacks.npz
+# 6b. How good the bundled model is, against real motion (docs/EVAL.md); DDIM-20 and two
+# draws keep this step to a few minutes on 2 cores.
+"$smd" eval motion --model models/smd-default.smdmodel --sampler ddim-20 --motions 64 --repeats 2 \
+  --no-progress --json out/eval-motion.json --html out/eval-motion.html
 
 # 7. The service. Ports 0: the server picks free ones and prints them on stdout.
 coproc SERVER { exec build/server/smd-server --model models/smd-default.smdmodel \
@@ -76,6 +83,7 @@ main job done. Outputs in out/:
   clip-demo/frame_*.obj    one motion of that dataset as an OBJ sequence
   walk/frame_*.obj         the bundled model's "a person walks forward" on the random body
   jumping-jacks.npz        jumping jacks on the same body (vertices, joints, root, faces)
+  eval-motion.html         smd eval motion's report on the bundled model (also .json)
   smd-server.log           the server's log of what it served
   walk.glb                 smd-client's "a person walks forward" on the random body (glTF)
 
