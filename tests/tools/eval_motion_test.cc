@@ -78,5 +78,37 @@ TEST(SmdEvalMotion, ReportsEveryRowWithRealAsTheCeilingAndItsHtmlOpensInChromium
   EXPECT_EQ(WEXITSTATUS(browser_status), 0) << checks;
 }
 
+// --prompts: a user's prompts replace the test captions (fewer than 32: no R-precision), and a
+// file without prompts is refused with its name.
+TEST(SmdEvalMotion, ScoresAUsersPromptsAndNamesABadPromptsFile) {
+  const std::string source = SMD_SOURCE_DIR;
+  const std::string dir = testing::MakeTempDirectory("smd_eval_prompts");
+  {
+    std::ofstream(dir + "/prompts.txt") << "# mine\na person walks forward\n\na person jumps\na person waves\n";
+    std::ofstream(dir + "/empty.txt") << "# nothing here\n\n";
+  }
+  auto run = [&](const std::string& prompts, const std::string& out) {
+    const std::string command = absl::StrCat(
+        SMD_BINARY, " eval motion --model ", source, "/models/smd-default.smdmodel --evaluator ", source,
+        "/models/smd-evaluator.smdeval --motions 32 --repeats 1 --mm-texts 1 --mm-generations 2 --sampler ddim-2",
+        " --no-progress --prompts ", prompts, " --json ", dir, "/", out, ".json > ", dir, "/", out, ".log 2>&1");
+    return std::system(command.c_str());
+  };
+  const int status = run(dir + "/prompts.txt", "prompts");
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadAll(dir + "/prompts.log");
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(dir + "/prompts.json"));
+  EXPECT_EQ(j["text_source"].get<std::string>(), dir + "/prompts.txt");
+  ASSERT_EQ(j["rows"].size(), 2u);
+  const nlohmann::json& generated = j["rows"][1];
+  EXPECT_TRUE(generated["r_precision"][0].is_null()) << "3 prompts cannot fill a batch of 32";
+  EXPECT_GT(generated["mm_dist"]["mean"].get<double>(), 0);
+  EXPECT_GE(generated["fid"]["mean"].get<double>(), 0);
+
+  const int bad = run(dir + "/empty.txt", "empty");
+  const std::string message = ReadAll(dir + "/empty.log");
+  EXPECT_TRUE(WIFEXITED(bad) && WEXITSTATUS(bad) != 0) << message;
+  EXPECT_NE(message.find(dir + "/empty.txt: no prompts"), std::string::npos) << message;
+}
+
 }  // namespace
 }  // namespace smd
