@@ -61,15 +61,11 @@ absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body,
     for (int i = 0; i < options.max_clips; ++i) thinned.push_back(indices[i * indices.size() / options.max_clips]);
     indices = std::move(thinned);
   }
-  std::vector<MotionClip> chosen;
-  for (int64_t i : indices) {
-    SMD_ASSIGN_OR_RETURN(MotionClip clip, source.Clip(i));
-    if (clip.captions.empty() || clip.num_frames() < options.frames) continue;
-    chosen.push_back(std::move(clip));
-  }
   std::vector<EvalClip> clips;
-  for (const MotionClip& whole : chosen) {
-    const MotionClip clip = FirstFrames(whole, options.frames);
+  for (int64_t i : indices) {
+    SMD_ASSIGN_OR_RETURN(MotionClip whole, source.Clip(i));
+    if (whole.captions.empty() || whole.num_frames() < options.frames) continue;
+    const MotionClip clip = FirstFrames(std::move(whole), options.frames);
     SMD_ASSIGN_OR_RETURN(PosedClip posed, PoseClip(tensors, clip));
     EvalClip e;
     e.id = clip.id;

@@ -300,7 +300,8 @@ absl::Status Run(const EvalMotionArgs& args) {
   std::vector<FeatureRows> test_features, train_features;
   for (const EvalClip& c : test) test_features.push_back(c.features);
   for (const EvalClip& c : train) train_features.push_back(c.features);
-  const Embeddings real_test = ToEmbeddings(evaluator.EmbedFeatureRows(test_features));
+  const torch::Tensor test_embedding = evaluator.EmbedFeatureRows(test_features);
+  const Embeddings real_test = ToEmbeddings(test_embedding);
   const Embeddings real_train = ToEmbeddings(evaluator.EmbedFeatureRows(train_features));
   // The clips each part of a draw generates for: text (all), action (those whose action the
   // model knows), MultiModality (the first mm_texts).
@@ -309,12 +310,11 @@ absl::Status Run(const EvalMotionArgs& args) {
     all.push_back(&c);
     if (FindAction(bundle, c.action).ok()) with_action.push_back(&c);
   }
-  std::vector<int64_t> action_rows;  // rows of real_test for with_action
-  for (size_t i = 0; i < test.size(); ++i) {
-    if (FindAction(bundle, test[i].action).ok()) action_rows.push_back(static_cast<int64_t>(i));
+  // Real's embeddings of the clips in with_action, against which action FID is taken.
+  Embeddings real_action(static_cast<Eigen::Index>(with_action.size()), real_test.cols());
+  for (size_t i = 0; i < with_action.size(); ++i) {
+    real_action.row(static_cast<Eigen::Index>(i)) = real_test.row(with_action[i] - test.data());
   }
-  Embeddings real_action(static_cast<Eigen::Index>(action_rows.size()), real_test.cols());
-  for (size_t i = 0; i < action_rows.size(); ++i) real_action.row(static_cast<Eigen::Index>(i)) = real_test.row(action_rows[i]);
 
   MotionEvalReport report;
   report.model = args.model;
@@ -343,15 +343,15 @@ absl::Status Run(const EvalMotionArgs& args) {
     row.motions = static_cast<int>(test.size());
     Pooled pooled;
     ShapeConsistencyMeter meter(&bundle.shape, bundle.basis);
-    const torch::Tensor embeddings = evaluator.EmbedFeatureRows(test_features);
+    SMD_ASSIGN_OR_RETURN(const double fid, FrechetDistance(real_test, real_train));
     std::vector<Draw> draws(static_cast<size_t>(args.repeats));
     for (int r = 0; r < args.repeats; ++r) {
       std::vector<std::string> captions;
       for (const EvalClip& c : test) captions.push_back(c.captions[static_cast<size_t>(r) % c.captions.size()]);
       Draw& d = draws[static_cast<size_t>(r)];
-      SMD_ASSIGN_OR_RETURN(d.fid, FrechetDistance(real_test, real_train));
+      d.fid = fid;
       SMD_RETURN_IF_ERROR(TextMetrics(real_test, ToEmbeddings(evaluator.EmbedTexts(captions)), args.seed + r, &d));
-      d.accuracy = Recognition(evaluator, embeddings, all, r == 0 ? &pooled : nullptr);
+      d.accuracy = Recognition(evaluator, test_embedding, all, r == 0 ? &pooled : nullptr);
       d.action_fid = d.fid;
     }
     for (size_t i = 0; i < test.size(); ++i) {
