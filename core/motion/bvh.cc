@@ -148,6 +148,11 @@ absl::Status ParseJointBody(Tokenizer& tok, int parent, const std::string& name,
   const int index = static_cast<int>(motion->joints.size());
   motion->joints.push_back({name, parent, {0, 0, 0}, {}, *channel_count, end_site});
   bool has_offset = false;
+  // A joint's channels are one run of value columns, and they come before its children's:
+  // the columns then follow the joints in file order, which the writers and importers
+  // rely on. Real exporters always write them so.
+  bool has_channels = false;
+  bool has_children = false;
   while (true) {
     SMD_ASSIGN_OR_RETURN(Token t, tok.Next("'}'"));
     if (t.text == "}") break;
@@ -160,6 +165,14 @@ absl::Status ParseJointBody(Tokenizer& tok, int parent, const std::string& name,
       has_offset = true;
     } else if (t.text == "CHANNELS") {
       if (end_site) return tok.Error(t.line, "End Site cannot have CHANNELS");
+      if (has_channels) {
+        return tok.Error(t.line, absl::StrCat("joint '", name, "' has a second CHANNELS line"));
+      }
+      if (has_children) {
+        return tok.Error(t.line, absl::StrCat("CHANNELS of joint '", name,
+                                              "' come after its child joints"));
+      }
+      has_channels = true;
       SMD_ASSIGN_OR_RETURN(double count, tok.Number("channel count"));
       if (count < 0 || count > 6 || count != std::floor(count)) {
         return tok.Error(t.line, "channel count must be 0..6");
@@ -176,11 +189,13 @@ absl::Status ParseJointBody(Tokenizer& tok, int parent, const std::string& name,
       *channel_count += static_cast<int>(count);
     } else if (t.text == "JOINT") {
       if (end_site) return tok.Error(t.line, "End Site cannot have child joints");
+      has_children = true;
       SMD_ASSIGN_OR_RETURN(Token child, tok.RestOfLine("joint name"));
       SMD_RETURN_IF_ERROR(ParseJointBody(tok, index, std::string(child.text), false, depth + 1,
                                          channel_count, motion));
     } else if (t.text == "End") {
       SMD_RETURN_IF_ERROR(tok.Expect("Site"));
+      has_children = true;
       SMD_RETURN_IF_ERROR(
           ParseJointBody(tok, index, name + "_end", true, depth + 1, channel_count, motion));
     } else {

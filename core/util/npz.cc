@@ -644,10 +644,14 @@ absl::StatusOr<NpyArray> ParseNpy(absl::string_view bytes, absl::string_view sou
   const size_t item = array.item_size();
   // Byte order applies per scalar: per character for strings.
   const size_t swap_unit = NpyItemSize(dtype);
-  // Guard the size product: a corrupt header must not overflow into a small number.
+  // Guard the size product: a corrupt header must not overflow into a small number. The
+  // bound is int64's, dimension by dimension in order, so that num_elements() (an int64
+  // product in the same order) cannot overflow either: (2^62, 31, 0) holds no bytes, but
+  // its first two dimensions alone overflow.
+  const uint64_t kMaxBytes = static_cast<uint64_t>(std::numeric_limits<int64_t>::max());
   uint64_t expected = item;
   for (int64_t d : header.shape) {
-    if (d != 0 && expected > std::numeric_limits<uint64_t>::max() / static_cast<uint64_t>(d)) {
+    if (d != 0 && expected > kMaxBytes / static_cast<uint64_t>(d)) {
       return absl::InvalidArgumentError(
           absl::StrCat(source, ": shape (", absl::StrJoin(header.shape, ", "), ") overflows"));
     }

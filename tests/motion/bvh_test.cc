@@ -58,6 +58,24 @@ TEST(Bvh, ParsesHierarchyChannelsAndFrames) {
   EXPECT_EQ(m->FindJoint("nope"), -1);
 }
 
+// The value columns follow the joints in file order, so a joint has one CHANNELS line and
+// it comes before its children.
+TEST(Bvh, RejectsChannelsThatBreakJointOrder) {
+  const std::string second =
+      "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 1 Xposition\n"
+      " CHANNELS 1 Yposition\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n0 0\n";
+  absl::Status twice = ParseBvh(second, "twice.bvh").status();
+  EXPECT_THAT(twice.message(), HasSubstr("twice.bvh"));
+  EXPECT_THAT(twice.message(), HasSubstr("second CHANNELS"));
+  const std::string late =
+      "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n JOINT Leg\n {\n  OFFSET 0 -1 0\n"
+      "  CHANNELS 1 Xrotation\n }\n CHANNELS 1 Xposition\n}\nMOTION\nFrames: 1\n"
+      "Frame Time: 0.1\n0 0\n";
+  absl::Status after = ParseBvh(late, "late.bvh").status();
+  EXPECT_THAT(after.message(), HasSubstr("late.bvh"));
+  EXPECT_THAT(after.message(), HasSubstr("after its child joints"));
+}
+
 TEST(Bvh, ForwardKinematicsFollowsChannelOrder) {
   absl::StatusOr<BvhMotion> m = ParseBvh(kChain, "chain.bvh");
   ASSERT_TRUE(m.ok());

@@ -285,6 +285,11 @@ TEST(ParseNpy, RejectsBadInput) {
   EXPECT_FALSE(ParseNpy(NpyFixture("<f4", false, "(1, x)", "abcd"), "shape").ok());
   EXPECT_FALSE(ParseNpy(NpyFixture("<f4", false, "(99999999999, 99999999999, 99999999999)", ""),
                         "overflow").ok());
+  // No data bytes, yet the dimensions before the 0 overflow an element count.
+  absl::Status empty_overflow =
+      ParseNpy(NpyFixture("|u1", false, "(348512754117604500, 31, 0)", ""), "e.npy").status();
+  EXPECT_EQ(empty_overflow.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(empty_overflow.message(), HasSubstr("overflows"));
 }
 
 // AMASS stores `gender` as a NumPy unicode scalar: np.array('female') is '<U6', UCS-4.
