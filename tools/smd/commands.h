@@ -38,6 +38,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code);  // eval shape, eval motion
 // Registers `motion` under the `eval` subcommand (tools/smd/eval_motion_command.cc).
 void AddEvalMotionCommand(CLI::App& eval, int* exit_code);
 void AddTrainEvaluatorCommand(CLI::App& app, int* exit_code);
+void AddModelCommand(CLI::App& app, int* exit_code);  // model defaults
 
 }  // namespace smd::tools
 

@@ -120,8 +120,8 @@ void AddGenerateCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--seed", args->seed, "seed: same inputs and seed, same motion")->capture_default_str();
   cmd->add_option("--sampler", args->sampler, "ddpm|ddim; default: the model's (ddim for the bundled one)")->check(CLI::IsMember({"ddpm", "ddim"}));
   cmd->add_option("--steps", args->steps, "denoising steps (<= the model's T); default: the model's (50 for the bundled one)");
-  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d, text/action guidance; default: the model's (0.85)");
-  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s, shape guidance; default: the model's (0.7)");
+  cmd->add_option("--guidance-dynamic", args->guidance_dynamic, "s_d, text/action guidance; default: the model's (1.5 for the bundled one)");
+  cmd->add_option("--guidance-shape", args->guidance_shape, "s_s, shape guidance; default: the model's (0.7 for the bundled one)");
   cmd->add_option("--k-prime", args->k_prime, "decode with only the first k' coefficients (level of detail)");
   cmd->add_option("--out", args->out, kMotionOutputHelp)->required();
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();

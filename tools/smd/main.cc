@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   smd::tools::AddGenerateCommand(app, &exit_code);
   smd::tools::AddEvalCommand(app, &exit_code);
   smd::tools::AddTrainEvaluatorCommand(app, &exit_code);
+  smd::tools::AddModelCommand(app, &exit_code);
   app.parse_complete_callback([&] {
     spdlog::set_level(spdlog::level::from_str(log_level));
     spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
