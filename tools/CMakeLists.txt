@@ -11,5 +11,6 @@ add_executable(smd
   smd/eval_motion_report.cc
   smd/train_evaluator_command.cc
   smd/model_command.cc
+  smd/capture_sources.cc
 )
 target_link_libraries(smd PRIVATE smd_core CLI11::CLI11)

@@ -31,6 +31,35 @@ absl::StatusOr<torch::Tensor> CanonicalCoefficients(const PosedClip& posed, cons
   return c;
 }
 
+// One clip, already cut to its length, as EvalClip.
+absl::StatusOr<EvalClip> MakeEvalClip(const MotionClip& clip, const BodyModel& body, const BodyModelTensors& tensors,
+                                      const FeatureSkeleton& skeleton, const EvalModelBody* model) {
+  SMD_ASSIGN_OR_RETURN(PosedClip posed, PoseClip(tensors, clip));
+  EvalClip e;
+  e.id = clip.id;
+  e.action = clip.action;
+  e.captions = clip.captions;
+  e.shape = Eigen::Map<const Eigen::VectorXf>(clip.shape.data(), static_cast<Eigen::Index>(clip.shape.size()));
+  e.fps = clip.fps;
+  e.joints = RegressedJoints(body, posed.vertices);
+  SMD_ASSIGN_OR_RETURN(e.features, MotionFeatures(e.joints, clip.fps, body.parents, skeleton,
+                                                  absl::StrCat("clip ", clip.id)));
+  e.ground_speed = GroundSpeed(clip.root_translation, clip.fps);
+  if (model != nullptr) {
+    SMD_ASSIGN_OR_RETURN(e.physical, ComputePhysicalMetrics(posed.vertices, body.num_vertices(), model->feet));
+    SMD_ASSIGN_OR_RETURN(e.coefficients, CanonicalCoefficients(posed, model->basis));
+  }
+  return e;
+}
+
+// The first `max_clips` (> 0) of `indices`, spread evenly; all of them otherwise.
+std::vector<int64_t> Thinned(std::vector<int64_t> indices, int max_clips) {
+  if (max_clips <= 0 || static_cast<int64_t>(indices.size()) <= max_clips) return indices;
+  std::vector<int64_t> thinned;
+  for (int i = 0; i < max_clips; ++i) thinned.push_back(indices[i * indices.size() / max_clips]);
+  return thinned;
+}
+
 }  // namespace
 
 absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body, const BodyModelTensors& tensors,
@@ -56,31 +85,41 @@ absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body,
       indices.push_back(i);
     }
   }
-  if (options.max_clips > 0 && static_cast<int64_t>(indices.size()) > options.max_clips) {
-    std::vector<int64_t> thinned;
-    for (int i = 0; i < options.max_clips; ++i) thinned.push_back(indices[i * indices.size() / options.max_clips]);
-    indices = std::move(thinned);
-  }
+  indices = Thinned(std::move(indices), options.max_clips);
   std::vector<EvalClip> clips;
   for (int64_t i : indices) {
     SMD_ASSIGN_OR_RETURN(MotionClip whole, source.Clip(i));
     if (whole.captions.empty() || whole.num_frames() < options.frames) continue;
-    const MotionClip clip = FirstFrames(std::move(whole), options.frames);
-    SMD_ASSIGN_OR_RETURN(PosedClip posed, PoseClip(tensors, clip));
-    EvalClip e;
-    e.id = clip.id;
-    e.action = clip.action;
-    e.captions = clip.captions;
-    e.shape = Eigen::Map<const Eigen::VectorXf>(clip.shape.data(), static_cast<Eigen::Index>(clip.shape.size()));
-    e.fps = clip.fps;
-    e.joints = RegressedJoints(body, posed.vertices);
-    SMD_ASSIGN_OR_RETURN(e.features, MotionFeatures(e.joints, clip.fps, body.parents, skeleton,
-                                                    absl::StrCat("clip ", clip.id)));
-    e.ground_speed = GroundSpeed(clip.root_translation, clip.fps);
-    if (model != nullptr) {
-      SMD_ASSIGN_OR_RETURN(e.physical, ComputePhysicalMetrics(posed.vertices, body.num_vertices(), model->feet));
-      SMD_ASSIGN_OR_RETURN(e.coefficients, CanonicalCoefficients(posed, model->basis));
+    SMD_ASSIGN_OR_RETURN(EvalClip e, MakeEvalClip(FirstFrames(std::move(whole), options.frames), body, tensors,
+                                                  skeleton, model));
+    clips.push_back(std::move(e));
+  }
+  return clips;
+}
+
+absl::StatusOr<std::vector<EvalClip>> SourceEvalClips(const MotionSource& source, const BodyModel& body,
+                                                      const BodyModelTensors& tensors, const FeatureSkeleton& skeleton,
+                                                      Split split, int frames, int max_clips,
+                                                      const EvalModelBody* model) {
+  if (frames < 2 * kMovementStride || max_clips < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("evaluation clips: frames must be >= ", 2 * kMovementStride,
+                                                   " and max clips >= 0; got ", frames, ", ", max_clips));
+  }
+  // A file source knows a clip's subject only once the clip is read: read every one, keep
+  // the split's, then thin.
+  std::vector<MotionClip> kept;
+  for (int64_t i = 0; i < source.num_clips(); ++i) {
+    SMD_ASSIGN_OR_RETURN(MotionClip clip, source.Clip(i));
+    if (AssignSplit(clip.subject, SplitRatios{}) != split || clip.captions.empty() || clip.num_frames() < frames) {
+      continue;
     }
+    kept.push_back(FirstFrames(std::move(clip), frames));
+  }
+  std::vector<int64_t> all(kept.size());
+  for (size_t i = 0; i < kept.size(); ++i) all[i] = static_cast<int64_t>(i);
+  std::vector<EvalClip> clips;
+  for (int64_t i : Thinned(std::move(all), max_clips)) {
+    SMD_ASSIGN_OR_RETURN(EvalClip e, MakeEvalClip(kept[static_cast<size_t>(i)], body, tensors, skeleton, model));
     clips.push_back(std::move(e));
   }
   return clips;

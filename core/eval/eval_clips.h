@@ -1,5 +1,5 @@
 // Real motion as `smd eval motion` reads it: one split's clips of the procedural motion
-// library, each cut to a fixed length, with what the generator is asked for (captions,
+// library (or of real capture), each cut to a fixed length, with what the generator is asked for (captions,
 // action, body) and what generated motion is measured against (evaluator features, joints,
 // physical metrics, ground speed, spectral coefficients).
 //
@@ -22,6 +22,7 @@
 #include "absl/status/statusor.h"
 #include "core/body/body_forward.h"
 #include "core/body/body_model.h"
+#include "core/data/motion_source.h"
 #include "core/data/split.h"
 #include "core/eval/motion_features.h"
 #include "core/eval/physical_metrics.h"
@@ -64,6 +65,15 @@ absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body,
                                                           const FeatureSkeleton& skeleton, Split split,
                                                           const EvalClipOptions& options,
                                                           const EvalModelBody* model = nullptr);
+
+// The clips of `split` among any source's (real capture: BvhDirectorySource), by each
+// clip's subject as the dataset splits them, cut to `frames`; clips without a caption or
+// shorter than `frames` are left out. `max_clips` > 0 thins them evenly. Reads every clip
+// of the source. Errors as ProceduralEvalClips'.
+absl::StatusOr<std::vector<EvalClip>> SourceEvalClips(const MotionSource& source, const BodyModel& body,
+                                                      const BodyModelTensors& tensors, const FeatureSkeleton& skeleton,
+                                                      Split split, int frames, int max_clips = 0,
+                                                      const EvalModelBody* model = nullptr);
 
 }  // namespace smd
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "tests/testing/shared_data.h"
 #include "tests/testing/temp_directory.h"
 
 namespace smd {
@@ -108,6 +109,41 @@ TEST(SmdEvalMotion, ScoresAUsersPromptsAndNamesABadPromptsFile) {
   const std::string message = ReadAll(dir + "/empty.log");
   EXPECT_TRUE(WIFEXITED(bad) && WEXITSTATUS(bad) != 0) << message;
   EXPECT_NE(message.find(dir + "/empty.txt: no prompts"), std::string::npos) << message;
+}
+
+// --bvh-dir: the CMU clips of held-out performers join the test set (and as many of the
+// train performers' join Real's reference), so the report covers real captions too.
+TEST(SmdEvalMotion, RealCaptureOfHeldOutPerformersJoinsTheTestSet) {
+  SMD_SHARED_FILE_OR_SKIP(bvh_mb, "cmu-mocap/bvh-mb");
+  const std::string source = SMD_SOURCE_DIR;
+  const std::string dir = testing::MakeTempDirectory("smd_eval_capture");
+  auto run = [&](const std::string& extra, const std::string& out) {
+    const std::string command = absl::StrCat(
+        SMD_BINARY, " eval motion --model ", source, "/models/smd-default.smdmodel --evaluator ", source,
+        "/models/smd-evaluator.smdeval --motions 32 --repeats 1 --mm-texts 0 --sampler ddim-2 --no-progress", extra,
+        " --json ", dir, "/", out, ".json > ", dir, "/", out, ".log 2>&1");
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  ASSERT_EQ(run("", "procedural"), 0) << ReadAll(dir + "/procedural.log");
+  ASSERT_EQ(run(absl::StrCat(" --bvh-dir ", bvh_mb, " --mapping ", source, "/models/retarget/cmu_mb_to_smpl.json"),
+                "capture"),
+            0)
+      << ReadAll(dir + "/capture.log");
+  const nlohmann::json procedural = nlohmann::json::parse(ReadAll(dir + "/procedural.json"));
+  const nlohmann::json capture = nlohmann::json::parse(ReadAll(dir + "/capture.json"));
+  const int real_clips = capture["capture_test_clips"].get<int>();
+  EXPECT_GT(real_clips, 0);
+  EXPECT_EQ(procedural["capture_test_clips"].get<int>(), 0);
+  EXPECT_EQ(capture["test_clips"].get<int>(), procedural["test_clips"].get<int>() + real_clips);
+  EXPECT_GT(capture["train_clips"].get<int>(), procedural["train_clips"].get<int>());
+  EXPECT_NE(ReadAll(dir + "/capture.log").find(absl::StrCat(real_clips, " of them real capture")), std::string::npos);
+  // Other performers' movements: Real's FID against the train split moves.
+  EXPECT_NE(capture["rows"][0]["fid"]["mean"].get<double>(), procedural["rows"][0]["fid"]["mean"].get<double>());
+
+  EXPECT_NE(run(" --bvh-dir " + bvh_mb, "unmapped"), 0);
+  EXPECT_NE(ReadAll(dir + "/unmapped.log").find("--bvh-dir needs --mapping"), std::string::npos)
+      << ReadAll(dir + "/unmapped.log");
 }
 
 }  // namespace

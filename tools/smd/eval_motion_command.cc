@@ -7,7 +7,8 @@
 //   smd eval motion --sampler ddim-20 --sampler ddim-50 --grid-dynamic 1,2.5 --grid-shape 0,1 --html out/eval.html
 //
 // What it generates: for every test clip of the procedural library (subjects the evaluator
-// and the dataset's train split never saw; core/eval/eval_clips.h), one motion from its
+// and the dataset's train split never saw; core/eval/eval_clips.h), and with --bvh-dir of
+// real capture (performers held out the same way), one motion from its
 // caption and one from its action, for its body (a T-pose target of the clip's shape), and
 // for the first --mm-texts captions --mm-generations motions each (MultiModality). All
 // motions are --frames long, real clips cut to the same length. Each draw uses new seeds and
@@ -47,6 +48,7 @@
 #include "core/util/file_util.h"
 #include "core/util/status_macros.h"
 #include "spdlog/spdlog.h"
+#include "tools/smd/capture_sources.h"
 #include "tools/smd/commands.h"
 #include "tools/smd/eval_motion_report.h"
 
@@ -68,6 +70,7 @@ struct EvalMotionArgs {
   int batch = 16;
   uint32_t seed = 1;
   std::string prompts, json, html;
+  CaptureArgs capture;  // real capture clips of held-out performers, added to the test set
   std::string device = "cpu";
   bool no_progress = false;
 };
@@ -293,6 +296,22 @@ absl::Status Run(const EvalMotionArgs& args) {
   clip_options.max_clips = static_cast<int>(test.size());
   SMD_ASSIGN_OR_RETURN(std::vector<EvalClip> train, ProceduralEvalClips(body, tensors, evaluator.skeleton,
                                                                        Split::kTrain, clip_options));
+  // Real capture: its test performers' clips join the test set, and as many of its train
+  // split's join the train set, so that Real's FID compares like with like.
+  int capture_test_clips = 0;
+  SMD_ASSIGN_OR_RETURN(std::vector<std::unique_ptr<MotionSource>> capture, OpenCaptureSources(body, args.capture));
+  for (const auto& source : capture) {
+    spdlog::info("reading the test and train splits of {} real capture clips", source->num_clips());
+    SMD_ASSIGN_OR_RETURN(std::vector<EvalClip> capture_test,
+                         SourceEvalClips(*source, body, tensors, evaluator.skeleton, Split::kTest, args.frames,
+                                         /*max_clips=*/0, &model_body));
+    SMD_ASSIGN_OR_RETURN(std::vector<EvalClip> capture_train,
+                         SourceEvalClips(*source, body, tensors, evaluator.skeleton, Split::kTrain, args.frames,
+                                         static_cast<int>(capture_test.size())));
+    capture_test_clips += static_cast<int>(capture_test.size());
+    for (EvalClip& c : capture_test) test.push_back(std::move(c));
+    for (EvalClip& c : capture_train) train.push_back(std::move(c));
+  }
   if (test.size() < 32) {
     return absl::FailedPreconditionError(absl::StrCat("only ", test.size(), " test clips of ", args.frames,
                                                       " frames; raise --subjects"));
@@ -322,6 +341,7 @@ absl::Status Run(const EvalMotionArgs& args) {
   report.text_source = prompts.empty() ? "the test clips' captions" : args.prompts;
   report.frames = args.frames;
   report.test_clips = static_cast<int>(test.size());
+  report.capture_test_clips = capture_test_clips;
   report.train_clips = static_cast<int>(train.size());
   report.repeats = args.repeats;
 
@@ -510,6 +530,7 @@ void AddEvalMotionCommand(CLI::App& eval, int* exit_code) {
   cmd->add_option("--prompts", args->prompts, "score these prompts (one per line) instead of the test captions");
   cmd->add_option("--json", args->json, "also write the report as JSON");
   cmd->add_option("--html", args->html, "also write an HTML report with plots");
+  AddCaptureOptions(cmd, &args->capture);
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
   cmd->add_flag("--no-progress", args->no_progress, "no progress bars");
   cmd->callback([args, exit_code] { ReportStatus(Run(*args), exit_code); });

@@ -156,13 +156,18 @@ std::vector<std::string> Actions(const MotionEvalReport& r) {
   return {actions.begin(), actions.end()};
 }
 
+std::string CaptureNote(const MotionEvalReport& r) {
+  return r.capture_test_clips > 0 ? absl::StrCat("; ", r.capture_test_clips, " of them real capture") : "";
+}
+
 }  // namespace
 
 std::string FormatMotionEvalTable(const MotionEvalReport& r) {
   std::string out = absl::StrFormat(
-      "model: %s\nevaluator: %s\nmotions: %d frames (%.1f s) each; %d test clips (held-out subjects), Real against "
-      "%d train clips; texts: %s; %d draws, ± is the 95 %% interval\n\n",
-      r.model, r.evaluator, r.frames, r.frames / 20.0, r.test_clips, r.train_clips, r.text_source, r.repeats);
+      "model: %s\nevaluator: %s\nmotions: %d frames (%.1f s) each; %d test clips (held-out subjects%s), Real "
+      "against %d train clips; texts: %s; %d draws, ± is the 95 %% interval\n\n",
+      r.model, r.evaluator, r.frames, r.frames / 20.0, r.test_clips, CaptureNote(r), r.train_clips, r.text_source,
+      r.repeats);
   absl::StrAppendFormat(&out, "%-26s %13s %12s %12s %12s %12s %12s %12s %12s %13s\n", "", "FID", "R-prec top-1",
                         "top-2", "top-3", "MM-Dist", "Diversity", "MModality", "action acc.", "action FID");
   for (const MotionEvalRow& row : r.rows) {
@@ -210,7 +215,7 @@ std::string FormatMotionEvalTable(const MotionEvalReport& r) {
 nlohmann::json MotionEvalJson(const MotionEvalReport& r) {
   nlohmann::json j = {{"model", r.model},   {"evaluator", r.evaluator},   {"text_source", r.text_source},
                       {"frames", r.frames}, {"test_clips", r.test_clips}, {"train_clips", r.train_clips},
-                      {"repeats", r.repeats}};
+                      {"capture_test_clips", r.capture_test_clips}, {"repeats", r.repeats}};
   for (const MotionEvalRow& row : r.rows) {
     nlohmann::json x = {{"label", row.label},
                         {"real", row.real},
@@ -251,9 +256,9 @@ std::string MotionEvalHtml(const MotionEvalReport& r) {
       "padding:3px 8px;text-align:right}td:first-child,th:first-child{text-align:left}tr.real{background:#eef}"
       "svg.plot{margin:1em 1em 0 0;font-size:11px}</style></head><body>\n";
   absl::StrAppendFormat(&html, "<h1>smd eval motion</h1><p>model <code>%s</code>, evaluator <code>%s</code>; %d-frame "
-                        "motions; %d test clips, Real against %d train clips; texts: %s; %d draws, ± the 95 %% "
+                        "motions; %d test clips%s, Real against %d train clips; texts: %s; %d draws, ± the 95 %% "
                         "interval.</p>\n",
-                        Escape(r.model), Escape(r.evaluator), r.frames, r.test_clips, r.train_clips,
+                        Escape(r.model), Escape(r.evaluator), r.frames, r.test_clips, CaptureNote(r), r.train_clips,
                         Escape(r.text_source), r.repeats);
   html += "<h2>Learnt metrics</h2><table id=\"metrics\"><tr><th></th><th>FID</th><th>top-1</th><th>top-2</th>"
           "<th>top-3</th><th>MM-Dist</th><th>Diversity</th><th>MultiModality</th><th>action acc.</th>"

@@ -39,6 +39,7 @@ struct MotionEvalRow {
 struct MotionEvalReport {
   std::string model, evaluator, text_source;  // text_source: "test captions" or the prompts file
   int frames = 0, test_clips = 0, train_clips = 0, repeats = 0;
+  int capture_test_clips = 0;  // of test_clips, real capture (--bvh-dir)
   std::vector<MotionEvalRow> rows;  // Real first
 };
 

@@ -12,8 +12,6 @@
 //       --mapping models/retarget/cmu_mb_to_smpl.json
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,17 +20,15 @@
 #include "absl/strings/str_format.h"
 #include "core/body/body_forward.h"
 #include "core/body/procedural_body.h"
-#include "core/data/file_sources.h"
 #include "core/data/procedural_source.h"
 #include "core/data/progress.h"
 #include "core/data/split.h"
 #include "core/eval/clip_features.h"
 #include "core/eval/evaluator_trainer.h"
-#include "core/motion/joint_mapping.h"
-#include "core/motion/motion_descriptions.h"
 #include "core/motion/procedural_motion.h"
 #include "core/util/status_macros.h"
 #include "spdlog/spdlog.h"
+#include "tools/smd/capture_sources.h"
 #include "tools/smd/commands.h"
 
 namespace smd::tools {
@@ -43,28 +39,21 @@ struct TrainEvaluatorArgs {
   int subjects = 40;
   int clips_per_action = 3;
   uint64_t seed = 1;
-  std::vector<std::string> bvh_dirs;
-  std::string descriptions;
-  std::string captions;
-  std::vector<std::string> mappings;
+  CaptureArgs capture;
   EvaluatorTrainConfig train;
   bool no_progress = false;
 };
 
 // The clips of `source` as the evaluator reads them, into the train or test list by their
 // subject's split (validation subjects are left out); new action names are appended.
-// `captions`: human-written sentences by clip file stem, added to a clip's own captions.
 absl::Status Collect(const BodyModel& body, const BodyModelTensors& tensors, const FeatureSkeleton& skeleton,
-                     const MotionSource& source, const std::map<std::string, std::string>& captions,
-                     bool progress, std::vector<std::string>* actions, std::vector<EvaluatorClip>* train,
-                     std::vector<EvaluatorClip>* test) {
+                     const MotionSource& source, bool progress, std::vector<std::string>* actions,
+                     std::vector<EvaluatorClip>* train, std::vector<EvaluatorClip>* test) {
   ProgressBar bar({.total = source.num_clips(), .unit = "clips", .label = source.name(), .enabled = progress});
   int64_t skipped = 0;
   for (int64_t i = 0; i < source.num_clips(); ++i) {
     bar.Add(1);
     SMD_ASSIGN_OR_RETURN(MotionClip clip, source.Clip(i));
-    const std::string stem = std::filesystem::path(clip.id).filename().string();
-    if (auto it = captions.find(stem); it != captions.end()) clip.captions.push_back(it->second);
     const Split split = AssignSplit(clip.subject, SplitRatios{});
     absl::StatusOr<FeatureRows> features = ClipFeatures(body, tensors, clip, skeleton);
     if (split == Split::kVal || clip.captions.empty() || !features.ok() || features->rows() < kMovementStride) {
@@ -94,34 +83,12 @@ absl::Status Run(const TrainEvaluatorArgs& args) {
   sources.push_back(std::make_unique<ProceduralMotionSource>(
       body, ProceduralSourceOptions{.num_subjects = args.subjects, .clips_per_action = args.clips_per_action,
                                     .seed = args.seed}));
-  if (!args.bvh_dirs.empty() && args.mappings.empty()) {
-    return absl::InvalidArgumentError("--bvh-dir needs --mapping FILE.json");
-  }
-  std::vector<JointMapping> mappings;
-  for (const std::string& file : args.mappings) {
-    SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(file));
-    mappings.push_back(std::move(mapping));
-  }
-  for (const std::string& dir : args.bvh_dirs) {
-    RetargetOptions o;
-    o.drop_first_frame = true;  // the CMU conversions start with a T-pose frame
-    // A folder's own descriptions.tsv describes its clips (the CMU data's bvh-mb/ has one);
-    // --descriptions serves the folders without one.
-    const std::string own = (std::filesystem::path(dir) / "descriptions.tsv").string();
-    const std::string descriptions = std::filesystem::exists(own) ? own : args.descriptions;
-    SMD_ASSIGN_OR_RETURN(std::unique_ptr<BvhDirectorySource> bvh,
-                         BvhDirectorySource::Create(body, dir, mappings, descriptions, o));
-    sources.push_back(std::move(bvh));
-  }
-  std::map<std::string, std::string> human_captions;
-  if (!args.captions.empty()) {
-    SMD_ASSIGN_OR_RETURN(human_captions, ReadDescriptionsTsv(args.captions));
-  }
+  SMD_ASSIGN_OR_RETURN(std::vector<std::unique_ptr<MotionSource>> capture, OpenCaptureSources(body, args.capture));
+  for (auto& source : capture) sources.push_back(std::move(source));
   std::vector<std::string> actions = ActionNames();
   std::vector<EvaluatorClip> train, test;
   for (const auto& source : sources) {
-    SMD_RETURN_IF_ERROR(
-        Collect(body, tensors, skeleton, *source, human_captions, !args.no_progress, &actions, &train, &test));
+    SMD_RETURN_IF_ERROR(Collect(body, tensors, skeleton, *source, !args.no_progress, &actions, &train, &test));
   }
   std::vector<std::string> captions;
   for (const EvaluatorClip& clip : train) captions.insert(captions.end(), clip.captions.begin(), clip.captions.end());
@@ -164,14 +131,7 @@ void AddTrainEvaluatorCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--clips-per-action", args->clips_per_action, "procedural clips per body and action")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "procedural library and training seed")->capture_default_str();
-  cmd->add_option("--bvh-dir", args->bvh_dirs, "real capture: a directory of .bvh files (repeatable)");
-  cmd->add_option("--descriptions", args->descriptions,
-                  "real capture: clip descriptions TSV, for the --bvh-dir folders without their own "
-                  "descriptions.tsv");
-  cmd->add_option("--captions", args->captions,
-                  "real capture: human-written captions TSV (clip, caption), added to the clips' own");
-  cmd->add_option("--mapping", args->mappings,
-                  "real capture: joint mapping JSON (repeatable; each clip takes the one that fits it)");
+  AddCaptureOptions(cmd, &args->capture);
   cmd->add_option("--window", args->train.window, "frames per training window")->capture_default_str();
   cmd->add_option("--batch", args->train.batch, "pairs per batch")->capture_default_str();
   cmd->add_option("--autoencoder-steps", args->train.autoencoder_steps, "movement autoencoder steps")
