@@ -147,7 +147,8 @@ TEST(Server, SameSeedSameMotionAloneAmongOthersAndOffline) {
   // And the offline generator (smd generate's path) gives the same motion.
   MotionGenerator gen(&s->bundle);
   Vertices v = s->bundle.body.TemplateMesh().vertices;
-  GenerateOptions o;
+  // smd generate starts from the bundle's defaults (its guidance scales), as the server does.
+  GenerateOptions o = DefaultGenerateOptions(s->bundle);
   o.frames = 24;
   o.seed = 42;
   o.sampler = {SamplerKind::kDdim, 10};

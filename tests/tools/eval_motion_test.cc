@@ -31,7 +31,7 @@ TEST(SmdEvalMotion, ReportsEveryRowWithRealAsTheCeilingAndItsHtmlOpensInChromium
   const std::string command = absl::StrCat(
       SMD_BINARY, " eval motion --model ", source, "/models/smd-default.smdmodel --evaluator ", source,
       "/models/smd-evaluator.smdeval --motions 32 --repeats 2 --mm-texts 2 --mm-generations 2",
-      " --sampler ddim-2 --sampler ddim-4 --grid-dynamic 0.5,1.5 --grid-shape 0.7 --no-progress",
+      " --sampler ddim-2 --sampler ddim-4 --grid-dynamic 0.5,2.5 --grid-shape 0.7 --no-progress",
       " --json ", dir, "/eval.json --html ", dir, "/eval.html > ", dir, "/table.txt 2>&1");
   const int status = std::system(command.c_str());
   const std::string table = ReadAll(dir + "/table.txt");
@@ -40,7 +40,8 @@ TEST(SmdEvalMotion, ReportsEveryRowWithRealAsTheCeilingAndItsHtmlOpensInChromium
   EXPECT_NE(table.find("Real"), std::string::npos);
 
   const nlohmann::json j = nlohmann::json::parse(ReadAll(dir + "/eval.json"));
-  // Real, ddim-2 and ddim-4 at the bundle's guidance, and the 2 x 1 grid at ddim-2.
+  // Real, ddim-2 and ddim-4 at the bundle's guidance (1.5 / 0.7), and the 2 x 1 grid at
+  // ddim-2 (a grid point equal to the bundle's guidance would be scored once).
   ASSERT_EQ(j["rows"].size(), 5u) << j.dump(2);
   const nlohmann::json& real = j["rows"][0];
   EXPECT_TRUE(real["real"].get<bool>());
