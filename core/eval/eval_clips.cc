@@ -52,11 +52,12 @@ absl::StatusOr<EvalClip> MakeEvalClip(const MotionClip& clip, const BodyModel& b
   return e;
 }
 
-// The first `max_clips` (> 0) of `indices`, spread evenly; all of them otherwise.
-std::vector<int64_t> Thinned(std::vector<int64_t> indices, int max_clips) {
-  if (max_clips <= 0 || static_cast<int64_t>(indices.size()) <= max_clips) return indices;
-  std::vector<int64_t> thinned;
-  for (int i = 0; i < max_clips; ++i) thinned.push_back(indices[i * indices.size() / max_clips]);
+// At most `max_clips` (> 0) of `items`, spread evenly over their order; all of them otherwise.
+template <typename T>
+std::vector<T> Thinned(std::vector<T> items, int max_clips) {
+  if (max_clips <= 0 || static_cast<int64_t>(items.size()) <= max_clips) return items;
+  std::vector<T> thinned;
+  for (int i = 0; i < max_clips; ++i) thinned.push_back(std::move(items[i * items.size() / max_clips]));
   return thinned;
 }
 
@@ -97,32 +98,34 @@ absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body,
   return clips;
 }
 
-absl::StatusOr<std::vector<EvalClip>> SourceEvalClips(const MotionSource& source, const BodyModel& body,
-                                                      const BodyModelTensors& tensors, const FeatureSkeleton& skeleton,
-                                                      Split split, int frames, int max_clips,
-                                                      const EvalModelBody* model) {
-  if (frames < 2 * kMovementStride || max_clips < 0) {
-    return absl::InvalidArgumentError(absl::StrCat("evaluation clips: frames must be >= ", 2 * kMovementStride,
-                                                   " and max clips >= 0; got ", frames, ", ", max_clips));
+absl::StatusOr<EvalClipSplits> SourceEvalClips(const MotionSource& source, const BodyModel& body,
+                                               const BodyModelTensors& tensors, const FeatureSkeleton& skeleton,
+                                               int frames, const EvalModelBody* model) {
+  if (frames < 2 * kMovementStride) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("evaluation clips: frames must be >= ", 2 * kMovementStride, "; got ", frames));
   }
-  // A file source knows a clip's subject only once the clip is read: read every one, keep
-  // the split's, then thin.
-  std::vector<MotionClip> kept;
+  // A file source knows a clip's subject only once the clip is read: read each once and
+  // keep it for its split.
+  std::vector<MotionClip> test, train;
   for (int64_t i = 0; i < source.num_clips(); ++i) {
     SMD_ASSIGN_OR_RETURN(MotionClip clip, source.Clip(i));
-    if (AssignSplit(clip.subject, SplitRatios{}) != split || clip.captions.empty() || clip.num_frames() < frames) {
-      continue;
-    }
-    kept.push_back(FirstFrames(std::move(clip), frames));
+    if (clip.captions.empty() || clip.num_frames() < frames) continue;
+    const Split split = AssignSplit(clip.subject, SplitRatios{});
+    if (split == Split::kTest) test.push_back(FirstFrames(std::move(clip), frames));
+    if (split == Split::kTrain) train.push_back(FirstFrames(std::move(clip), frames));
   }
-  std::vector<int64_t> all(kept.size());
-  for (size_t i = 0; i < kept.size(); ++i) all[i] = static_cast<int64_t>(i);
-  std::vector<EvalClip> clips;
-  for (int64_t i : Thinned(std::move(all), max_clips)) {
-    SMD_ASSIGN_OR_RETURN(EvalClip e, MakeEvalClip(kept[static_cast<size_t>(i)], body, tensors, skeleton, model));
-    clips.push_back(std::move(e));
+  train = Thinned(std::move(train), static_cast<int>(test.size()));
+  EvalClipSplits out;
+  for (const MotionClip& clip : test) {
+    SMD_ASSIGN_OR_RETURN(EvalClip e, MakeEvalClip(clip, body, tensors, skeleton, model));
+    out.test.push_back(std::move(e));
   }
-  return clips;
+  for (const MotionClip& clip : train) {
+    SMD_ASSIGN_OR_RETURN(EvalClip e, MakeEvalClip(clip, body, tensors, skeleton, nullptr));
+    out.train.push_back(std::move(e));
+  }
+  return out;
 }
 
 }  // namespace smd

@@ -66,14 +66,19 @@ absl::StatusOr<std::vector<EvalClip>> ProceduralEvalClips(const BodyModel& body,
                                                           const EvalClipOptions& options,
                                                           const EvalModelBody* model = nullptr);
 
-// The clips of `split` among any source's (real capture: BvhDirectorySource), by each
-// clip's subject as the dataset splits them, cut to `frames`; clips without a caption or
-// shorter than `frames` are left out. `max_clips` > 0 thins them evenly. Reads every clip
-// of the source. Errors as ProceduralEvalClips'.
-absl::StatusOr<std::vector<EvalClip>> SourceEvalClips(const MotionSource& source, const BodyModel& body,
-                                                      const BodyModelTensors& tensors, const FeatureSkeleton& skeleton,
-                                                      Split split, int frames, int max_clips = 0,
-                                                      const EvalModelBody* model = nullptr);
+// One source's clips split as Real needs them: all of its test split, and as many of its
+// train split (Real's FID reference), thinned evenly.
+struct EvalClipSplits {
+  std::vector<EvalClip> test, train;
+};
+
+// The clips of any source (real capture: BvhDirectorySource), split by each clip's subject
+// as the dataset splits them and cut to `frames`; clips without a caption or shorter than
+// `frames` are left out. Reads every clip of the source once. `model`, when given, is
+// measured on the test clips. Errors as ProceduralEvalClips'.
+absl::StatusOr<EvalClipSplits> SourceEvalClips(const MotionSource& source, const BodyModel& body,
+                                               const BodyModelTensors& tensors, const FeatureSkeleton& skeleton,
+                                               int frames, const EvalModelBody* model = nullptr);
 
 }  // namespace smd
 

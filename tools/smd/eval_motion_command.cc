@@ -302,15 +302,11 @@ absl::Status Run(const EvalMotionArgs& args) {
   SMD_ASSIGN_OR_RETURN(std::vector<std::unique_ptr<MotionSource>> capture, OpenCaptureSources(body, args.capture));
   for (const auto& source : capture) {
     spdlog::info("reading the test and train splits of {} real capture clips", source->num_clips());
-    SMD_ASSIGN_OR_RETURN(std::vector<EvalClip> capture_test,
-                         SourceEvalClips(*source, body, tensors, evaluator.skeleton, Split::kTest, args.frames,
-                                         /*max_clips=*/0, &model_body));
-    SMD_ASSIGN_OR_RETURN(std::vector<EvalClip> capture_train,
-                         SourceEvalClips(*source, body, tensors, evaluator.skeleton, Split::kTrain, args.frames,
-                                         static_cast<int>(capture_test.size())));
-    capture_test_clips += static_cast<int>(capture_test.size());
-    for (EvalClip& c : capture_test) test.push_back(std::move(c));
-    for (EvalClip& c : capture_train) train.push_back(std::move(c));
+    SMD_ASSIGN_OR_RETURN(EvalClipSplits clips,
+                         SourceEvalClips(*source, body, tensors, evaluator.skeleton, args.frames, &model_body));
+    capture_test_clips += static_cast<int>(clips.test.size());
+    for (EvalClip& c : clips.test) test.push_back(std::move(c));
+    for (EvalClip& c : clips.train) train.push_back(std::move(c));
   }
   if (test.size() < 32) {
     return absl::FailedPreconditionError(absl::StrCat("only ", test.size(), " test clips of ", args.frames,
