@@ -1,20 +1,26 @@
 #!/usr/bin/env bash
-# Reproduces the bundled default model, models/smd-default.smdmodel, from nothing but this
-# repository: smd's procedural bodies and motions (no downloads), the `cpu` presets, fixed
-# seeds. About 12 min for the dataset, 11 for the shape encoder and 55 of training on 2 CPU
-# cores (15 Dec 2026); every stage shows progress, and the training stage resumes from its
-# checkpoint if interrupted.
+# Reproduces the default model, models/smd-default.smdmodel, from this repository and the
+# open data beside it: smd's procedural bodies and motions with the CMU motion capture of
+# ../shared/data/cmu-mocap mixed in (a quarter of the training samples; docs/MODEL.md "Real
+# capture in the training data"), the `cpu` presets, fixed seeds. About 30 min for the
+# dataset, 11 for the shape encoder and 55 of training on 2 CPU cores; every stage shows
+# progress, and the training stage resumes from its checkpoint if interrupted.
 #
 #   scripts/train-default-model.sh            (work in out/default-model)
+#   SMD_SHARED_DATA=/data scripts/train-default-model.sh   (the open data elsewhere)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 smd="${SMD_BUILD_DIR:-build}/tools/smd"
 work="${SMD_WORK_DIR:-out/default-model}"
+cmu="${SMD_SHARED_DATA:-../shared/data}/cmu-mocap"
 mkdir -p "$work"
 
 if [[ ! -f "$work/data/manifest.json" ]]; then
   "$smd" data build --source procedural --subjects 500 --clips 5000 --seed 1 --mirror --k 256 \
-    --threads 2 --out "$work/data"
+    --bvh-dir "$cmu/bvh" --bvh-dir "$cmu/bvh-mb" --descriptions "$cmu/descriptions.tsv" \
+    --captions "$cmu/captions.tsv" --mapping models/retarget/cmu_daz_to_smpl.json \
+    --mapping models/retarget/cmu_asf_to_smpl.json --mapping models/retarget/cmu_mb_to_smpl.json \
+    --capture-weight 0.25 --threads 2 --out "$work/data"
 fi
 if [[ ! -f "$work/shape/shape.smdshape" ]]; then
   "$smd" train-shape --config models/smd-default.shape.json --dataset "$work/data" \

@@ -269,6 +269,13 @@ class DatasetWriter {
     manifest.action_names = action_names_;
     for (const char* name : {"train", "val", "test"}) manifest.splits[name] = counts_[name];
     manifest.shards = shards_;
+    if (manifest.capture.has_value()) {
+      // What the plan's training samples (before mirroring) make of those written.
+      const double capture = static_cast<double>(manifest.capture->samples["train"]) *
+                             (options_.mirror ? 2 : 1);
+      const int64_t all = counts_["train"].samples;
+      manifest.capture->train_fraction = all > 0 ? capture / all : 0.0;
+    }
     const std::string json = ManifestToJson(manifest);
     SMD_RETURN_IF_ERROR(WriteFileAtomically(Path(kManifestFileName), json));
     bytes_written_ += static_cast<int64_t>(stats_bytes.size() + subject_bytes.size() + json.size());
@@ -355,6 +362,7 @@ absl::StatusOr<DatasetBuildReport> BuildDataset(const BodyModel& body, const Spe
   manifest.split_ratios[0] = options.split_ratios.train;
   manifest.split_ratios[1] = options.split_ratios.val;
   manifest.split_ratios[2] = options.split_ratios.test;
+  manifest.capture = options.capture;
 
   DatasetWriter writer(options, source.ActionNames());
   DatasetBuildReport report;

@@ -16,11 +16,13 @@
 #define SMD_CORE_DATA_DATASET_BUILDER_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "core/body/body_model.h"
+#include "core/data/dataset_format.h"
 #include "core/data/motion_source.h"
 #include "core/data/split.h"
 #include "core/spectral/spectral_basis.h"
@@ -41,6 +43,9 @@ struct DatasetBuildOptions {
   int64_t shard_bytes = 64ll << 20;  // a shard is closed once it reaches this size
   int posed_per_subject = 4;  // posed meshes kept per subject for the shape encoder
   bool progress = true;       // progress bar on stderr
+  // Real capture in the source (CaptureMixSource::Plan()): recorded in the manifest, its
+  // train_fraction computed from the samples written.
+  std::optional<CaptureManifest> capture;
 };
 
 // Where the time went, summed over worker threads (seconds), and what was made.

@@ -29,6 +29,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,9 +100,20 @@ struct SplitCounts {
   std::map<std::string, int64_t> samples_per_action;
 };
 
+// Real capture mixed into a dataset of another source (core/data/capture_mix.h says how
+// the weight is met). Counts are before mirroring: a mirrored dataset holds twice as many.
+struct CaptureManifest {
+  double weight = 0;          // asked for: the fraction of training samples that are capture
+  double train_fraction = 0;  // reached: capture / all training samples
+  int64_t clips = 0;          // real clips used
+  std::map<std::string, int64_t> windows;  // per split: windows cut from those clips
+  std::map<std::string, int64_t> samples;  // per split: windows x the bodies each is posed on
+  std::map<std::string, std::vector<std::string>> performers;  // per split: subject ids
+};
+
 struct DatasetManifest {
   int format_version = kDatasetFormatVersion;
-  std::string source;  // "procedural", "bvh", "amass"
+  std::string source;  // "procedural", "bvh", "amass", "procedural+capture"
   std::string body_model_id;
   uint64_t body_model_hash = 0;      // BodyModelHash (core/body/body_model_file.h)
   uint64_t basis_topology_hash = 0;  // SpectralBasis::topology_hash
@@ -120,6 +132,7 @@ struct DatasetManifest {
   std::string subjects_file = kSubjectsFileName;
   uint64_t stats_bytes = 0, subjects_bytes = 0;
   uint32_t stats_crc32 = 0, subjects_crc32 = 0;
+  std::optional<CaptureManifest> capture;  // absent: no real capture mixed in
 };
 
 // Encoders give deterministic bytes. Decoders check the trailing CRC first, then the

@@ -113,6 +113,12 @@ std::string ManifestToJson(const DatasetManifest& m) {
   doc["subjects_file"] = {{"file", m.subjects_file},
                           {"bytes", m.subjects_bytes},
                           {"crc32", absl::StrFormat("%08x", m.subjects_crc32)}};
+  if (m.capture.has_value()) {
+    const CaptureManifest& c = *m.capture;
+    doc["capture"] = {{"weight", c.weight},         {"train_fraction", c.train_fraction},
+                      {"clips", c.clips},           {"windows", c.windows},
+                      {"samples", c.samples},       {"performers", c.performers}};
+  }
   return doc.dump(2) + "\n";
 }
 
@@ -137,6 +143,32 @@ absl::Status ParseFileRef(const json& doc, const char* name, const std::string& 
   *bytes = static_cast<uint64_t>(size);
   SMD_ASSIGN_OR_RETURN(*crc, ParseCrc(f, "crc32"));
   return absl::OkStatus();
+}
+
+// The optional "capture" object (CaptureManifest).
+absl::StatusOr<CaptureManifest> ParseCapture(const json& object, const std::string& source) {
+  const JsonFields f(object, source, "capture.");
+  CaptureManifest c;
+  SMD_ASSIGN_OR_RETURN(c.weight, f.Number("weight"));
+  SMD_ASSIGN_OR_RETURN(c.train_fraction, f.Number("train_fraction"));
+  SMD_ASSIGN_OR_RETURN(c.clips, f.Count("clips"));
+  for (auto [name, counts] : {std::pair{"windows", &c.windows}, std::pair{"samples", &c.samples}}) {
+    SMD_ASSIGN_OR_RETURN(const json* per_split, f.Get(name, json::value_t::object));
+    for (auto it = per_split->begin(); it != per_split->end(); ++it) {
+      if (!it->is_number_unsigned()) return f.Error(name, "must hold counts");
+      (*counts)[it.key()] = it->get<int64_t>();
+    }
+  }
+  SMD_ASSIGN_OR_RETURN(const json* performers, f.Get("performers", json::value_t::object));
+  for (auto it = performers->begin(); it != performers->end(); ++it) {
+    if (!it->is_array()) return f.Error("performers", "must hold lists of subject ids");
+    std::vector<std::string>& ids = c.performers[it.key()];
+    for (const json& id : *it) {
+      if (!id.is_string()) return f.Error("performers", "must hold lists of subject ids");
+      ids.push_back(id.get<std::string>());
+    }
+  }
+  return c;
 }
 
 }  // namespace
@@ -221,6 +253,11 @@ absl::StatusOr<DatasetManifest> ParseManifest(absl::string_view json_text,
       ParseFileRef(doc, "stats_file", source, &m.stats_file, &m.stats_bytes, &m.stats_crc32));
   SMD_RETURN_IF_ERROR(ParseFileRef(doc, "subjects_file", source, &m.subjects_file,
                                    &m.subjects_bytes, &m.subjects_crc32));
+  // Optional: datasets without real capture (and those built before it) have none.
+  if (const auto it = doc.find("capture"); it != doc.end()) {
+    if (!it->is_object()) return f.Error("capture", "must be an object");
+    SMD_ASSIGN_OR_RETURN(m.capture, ParseCapture(*it, source));
+  }
   return m;
 }
 

@@ -1,9 +1,11 @@
 #include "core/data/procedural_source.h"
 
+#include <cmath>
 #include <random>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/data/dataset_builder.h"
 #include "core/data/split.h"
 #include "core/motion/procedural_motion.h"
 #include "core/util/status_macros.h"
@@ -37,6 +39,25 @@ std::vector<float> ProceduralMotionSource::SubjectShape(int subject) const {
     shape[j] = c.min_value + u * (c.max_value - c.min_value);
   }
   return shape;
+}
+
+int ProceduralMotionSource::ClipFrames() const {
+  // GenerateProceduralClip's rule: duration x fps, rounded.
+  const double seconds = options_.duration_seconds > 0 ? options_.duration_seconds
+                                                       : ProceduralClipSpec{}.duration_seconds;
+  return static_cast<int>(std::round(seconds * options_.fps));
+}
+
+int64_t ProceduralMotionSource::SamplesInSplit(Split split, const SplitRatios& ratios, int window,
+                                               int stride, int min_frames) const {
+  const int frames = ClipFrames();
+  if (frames < min_frames) return 0;
+  const int64_t per_clip = static_cast<int64_t>(WindowStarts(frames, window, stride).size());
+  int64_t subjects = 0;
+  for (int s = 0; s < options_.num_subjects; ++s) {
+    if (AssignSplit(SubjectId(s), ratios) == split) ++subjects;
+  }
+  return subjects * kNumActions * options_.clips_per_action * per_clip;
 }
 
 absl::StatusOr<MotionClip> ProceduralMotionSource::Clip(int64_t index) const {

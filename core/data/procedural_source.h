@@ -19,6 +19,7 @@
 
 #include "core/body/body_model.h"
 #include "core/data/motion_source.h"
+#include "core/data/split.h"
 
 namespace smd {
 
@@ -40,9 +41,19 @@ class ProceduralMotionSource : public MotionSource {
   absl::StatusOr<MotionClip> Clip(int64_t index) const override;
   std::vector<std::string> ActionNames() const override;
 
+  const ProceduralSourceOptions& options() const { return options_; }
   // Subject s's shape coefficients [S].
   std::vector<float> SubjectShape(int subject) const;
   static std::string SubjectId(int subject);
+  // The frames of every clip (they all last the same: duration_seconds, or the library's
+  // 4 s, at fps).
+  int ClipFrames() const;
+  // How many samples the dataset builder cuts from the clips of subjects in `split`
+  // (WindowStarts of ClipFrames per clip; none if a clip is under min_frames), before
+  // mirroring, without generating a clip: what real capture is weighed against
+  // (core/data/capture_mix.h).
+  int64_t SamplesInSplit(Split split, const SplitRatios& ratios, int window, int stride,
+                         int min_frames) const;
 
  private:
   const BodyModel& body_;

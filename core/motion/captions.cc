@@ -220,6 +220,34 @@ const std::vector<std::string>& ActionVerbStems(Action action) {
   return (*stems)[static_cast<int>(action)];
 }
 
+std::vector<std::string> GenerateActionCaptions(Action action, uint32_t seed, int count) {
+  // Predicates true of every clip of the action, with the neutral voice's nouns.
+  static const std::vector<std::vector<std::string>>* predicates =
+      new std::vector<std::vector<std::string>>{
+          {"walks", "is walking", "takes some steps"},
+          {"runs", "jogs", "is running"},
+          {"jumps", "hops", "leaps"},
+          {"sits down", "sits", "takes a seat"},
+          {"stretches", "does a stretch", "stretches out"},
+          {"throws", "throws something", "makes a throw"},
+          {"kicks", "does a kick", "kicks out with a leg"},
+          {"waves", "waves a hand", "makes a waving gesture"},
+          {"crawls", "crawls on the ground", "moves on all fours"},
+          {"does jumping jacks", "performs jumping jacks", "does some jumping jacks"}};
+  const Voice voice = MakeVoice(CaptionFacts{});
+  std::vector<std::string> pool;
+  for (const std::string& noun : voice.nouns) {
+    for (const std::string& p : (*predicates)[static_cast<int>(action)]) {
+      pool.push_back(absl::StrCat(noun, " ", p));
+    }
+  }
+  // The same shuffle as GenerateCaptions'.
+  Picker pick(seed * 747796405u + 2891336453u);
+  for (size_t i = pool.size(); i > 1; --i) std::swap(pool[i - 1], pool[pick.Next() % i]);
+  if (static_cast<int>(pool.size()) > count) pool.resize(static_cast<size_t>(std::max(count, 0)));
+  return pool;
+}
+
 std::vector<std::string> GenerateCaptions(const CaptionFacts& facts, uint32_t seed, int count) {
   const Voice voice = MakeVoice(facts);
   std::vector<std::string> pool;

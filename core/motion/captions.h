@@ -32,6 +32,13 @@ struct CaptionFacts {
 std::vector<std::string> GenerateCaptions(const CaptionFacts& facts, uint32_t seed,
                                           int count = 4);
 
+// Captions that name the action and nothing else -- no pace, path, count, side or sex --
+// so that they are true of any clip of it: for clips whose variation is unknown, such as
+// real capture whose description says "walk" (core/data/capture_mix.h). `count` distinct
+// ones (at most 12: the grammar has 12 for every action), lower case without a final
+// period, deterministic per (action, seed); each contains one of ActionVerbStems(action).
+std::vector<std::string> GenerateActionCaptions(Action action, uint32_t seed, int count = 3);
+
 // The words a caption of `action` uses for it (e.g. walk: "walk", "stroll", "pace"),
 // for tests and search: every caption contains at least one of them.
 const std::vector<std::string>& ActionVerbStems(Action action);

@@ -96,5 +96,27 @@ TEST(Captions, SubjectNounFollowsSexAndRepetitionsAreCounted) {
   EXPECT_TRUE(twice);
 }
 
+// For clips whose variation is unknown (real capture): the action's verb and nothing a
+// clip of it could contradict -- no side, count, pace, path or sex.
+TEST(Captions, ActionOnlyCaptionsNameTheActionAndNothingElse) {
+  for (int a = 0; a < kNumActions; ++a) {
+    const Action action = static_cast<Action>(a);
+    const std::vector<std::string> c = GenerateActionCaptions(action, 5, 3);
+    EXPECT_EQ(c, GenerateActionCaptions(action, 5, 3));
+    EXPECT_EQ(c.size(), 3u);
+    EXPECT_EQ(std::set<std::string>(c.begin(), c.end()).size(), c.size());
+    EXPECT_EQ(GenerateActionCaptions(action, 5, 100).size(), 12u);
+    for (const std::string& s : GenerateActionCaptions(action, 9, 12)) {
+      bool verb = false;
+      for (const std::string& stem : ActionVerbStems(action)) verb |= absl::StrContains(s, stem);
+      EXPECT_TRUE(verb) << s;
+      for (const char* word : {"left", "right", "once", "twice", "times", "slowly", "quickly",
+                               "forward", "circle", "woman", " man", "her ", "his "}) {
+        EXPECT_FALSE(absl::StrContains(s, word)) << s;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace smd

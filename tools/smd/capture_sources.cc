@@ -21,6 +21,11 @@ void AddCaptureOptions(CLI::App* cmd, CaptureArgs* args) {
                   "real capture: joint mapping JSON (repeatable; each clip takes the one that fits it)");
 }
 
+std::string FolderDescriptions(const std::string& dir, const std::string& fallback) {
+  const std::string own = (std::filesystem::path(dir) / "descriptions.tsv").string();
+  return std::filesystem::exists(own) ? own : fallback;
+}
+
 absl::StatusOr<std::vector<std::unique_ptr<MotionSource>>> OpenCaptureSources(const BodyModel& body,
                                                                               const CaptureArgs& args) {
   std::vector<std::unique_ptr<MotionSource>> sources;
@@ -38,8 +43,7 @@ absl::StatusOr<std::vector<std::unique_ptr<MotionSource>>> OpenCaptureSources(co
   for (const std::string& dir : args.bvh_dirs) {
     RetargetOptions o;
     o.drop_first_frame = true;  // the CMU conversions start with a T-pose frame
-    const std::string own = (std::filesystem::path(dir) / "descriptions.tsv").string();
-    const std::string descriptions = std::filesystem::exists(own) ? own : args.descriptions;
+    const std::string descriptions = FolderDescriptions(dir, args.descriptions);
     SMD_ASSIGN_OR_RETURN(std::unique_ptr<BvhDirectorySource> bvh,
                          BvhDirectorySource::Create(body, dir, mappings, descriptions, o));
     const int64_t n = bvh->num_clips();

@@ -29,6 +29,10 @@ struct CaptureArgs {
 
 void AddCaptureOptions(CLI::App* cmd, CaptureArgs* args);
 
+// The descriptions TSV of the clips in `dir`: the folder's own descriptions.tsv when it has
+// one (the CMU data's bvh-mb/ does), `fallback` (--descriptions) otherwise.
+std::string FolderDescriptions(const std::string& dir, const std::string& fallback);
+
 // One source per --bvh-dir, retargeted onto `body` (which must outlive them) at 20 fps
 // without the CMU conversions' leading T-pose frame, each clip's --captions sentence added
 // to its own captions. A folder's own descriptions.tsv describes its clips (the CMU data's

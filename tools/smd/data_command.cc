@@ -1,11 +1,18 @@
 // `smd data build|info|export-clip`: the spectral training dataset (core/data).
 //
 //   smd data build --source procedural --out out/data-procedural --subjects 120 --mirror
+//   smd data build --source procedural --out out/data-mixed --subjects 120 --mirror
+//       --bvh-dir ../shared/data/cmu-mocap/bvh --bvh-dir ../shared/data/cmu-mocap/bvh-mb
+//       --descriptions ../shared/data/cmu-mocap/descriptions.tsv
+//       --captions ../shared/data/cmu-mocap/captions.tsv
+//       --mapping models/retarget/cmu_daz_to_smpl.json --mapping models/retarget/cmu_asf_to_smpl.json
+//       --mapping models/retarget/cmu_mb_to_smpl.json --capture-weight 0.25    (one line)
 //   smd data info out/data-procedural
 //   smd data export-clip out/data-procedural --index 0 --out out/clip0/
 #include <ATen/Parallel.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -16,14 +23,18 @@
 #include "core/body/body_model_file.h"
 #include "core/body/procedural_body.h"
 #include "core/body/smpl_import.h"
+#include "core/data/capture_mix.h"
+#include "core/data/concatenated_source.h"
 #include "core/data/dataset_builder.h"
 #include "core/data/dataset_format.h"
 #include "core/data/file_sources.h"
 #include "core/data/procedural_source.h"
 #include "core/data/sample_export.h"
+#include "core/motion/motion_descriptions.h"
 #include "core/motion/procedural_motion.h"
 #include "core/util/status_macros.h"
 #include "spdlog/spdlog.h"
+#include "tools/smd/capture_sources.h"
 #include "tools/smd/commands.h"
 #include "tools/smd/dataset_body.h"
 
@@ -39,8 +50,10 @@ struct DataArgs {
   int clips = 0;
   int subjects = 100;
   std::string body;
-  std::string bvh_dir, descriptions;
-  std::vector<std::string> mappings;
+  // --bvh-dir, --descriptions, --captions, --mapping: the one folder of --source bvh, or
+  // the real capture mixed into --source procedural (core/data/capture_mix.h).
+  CaptureArgs capture;
+  double capture_weight = CaptureMixOptions{}.weight;
   std::string amass_dir, smpl_model;
   std::string cache_dir;
   bool no_progress = false;
@@ -63,11 +76,84 @@ absl::StatusOr<BodyModel> LoadBody(const DataArgs& args) {
   return BuildProceduralBody();
 }
 
+absl::StatusOr<std::vector<JointMapping>> ReadMappings(const std::vector<std::string>& files) {
+  std::vector<JointMapping> mappings;
+  for (const std::string& file : files) {
+    SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(file));
+    mappings.push_back(std::move(mapping));
+  }
+  return mappings;
+}
+
+// The procedural library with the --bvh-dir folders' real capture mixed in at
+// --capture-weight, posed on the library's own bodies; `parts` keeps both sources alive.
+absl::StatusOr<std::unique_ptr<MotionSource>> MixedSource(
+    const BodyModel& body, const DataArgs& args, std::unique_ptr<ProceduralMotionSource> procedural,
+    std::vector<std::unique_ptr<MotionSource>>* parts, CaptureManifest* plan) {
+  const CaptureArgs& capture = args.capture;
+  if (capture.mappings.empty()) return absl::InvalidArgumentError("--bvh-dir needs --mapping FILE.json");
+  SMD_ASSIGN_OR_RETURN(std::vector<JointMapping> mappings, ReadMappings(capture.mappings));
+  std::map<std::string, std::string> human;
+  if (!capture.captions.empty()) {
+    SMD_ASSIGN_OR_RETURN(human, ReadDescriptionsTsv(capture.captions));
+  }
+  std::vector<CaptureFolder> folders;
+  for (const std::string& dir : capture.bvh_dirs) {
+    folders.push_back({dir, FolderDescriptions(dir, capture.descriptions)});
+  }
+  const DatasetBuildOptions& b = args.build;
+  CaptureMixOptions o;
+  o.weight = args.capture_weight;
+  o.fps = b.fps;
+  o.window = b.window;
+  o.stride = b.stride;
+  o.min_frames = static_cast<int>(std::ceil(b.min_seconds * b.fps));
+  o.split_ratios = b.split_ratios;
+  o.seed = b.seed;
+  o.other_train_samples =
+      procedural->SamplesInSplit(Split::kTrain, b.split_ratios, b.window, b.stride, o.min_frames);
+  o.bodies = ProceduralCaptureBodies(*procedural);
+  spdlog::info("reading the real capture of {} folders", folders.size());
+  SMD_ASSIGN_OR_RETURN(std::unique_ptr<CaptureMixSource> mix,
+                       CaptureMixSource::Create(body, folders, std::move(mappings), std::move(human), o));
+  *plan = mix->Plan();
+  auto mixed = std::make_unique<ConcatenatedMotionSource>(
+      "procedural+capture", std::vector<const MotionSource*>{procedural.get(), mix.get()});
+  parts->push_back(std::move(procedural));
+  parts->push_back(std::move(mix));
+  return mixed;
+}
+
+void PrintCapture(const CaptureManifest& c, bool mirrored) {
+  std::printf("capture: %lld real clips, weight %g, %.3f of the training samples%s\n",
+              static_cast<long long>(c.clips), c.weight, c.train_fraction,
+              mirrored ? " (counts below before mirroring)" : "");
+  for (const char* split : {"train", "val", "test"}) {
+    const auto w = c.windows.find(split);
+    const auto s = c.samples.find(split);
+    const auto p = c.performers.find(split);
+    std::string performers;
+    if (p != c.performers.end()) {
+      for (const std::string& id : p->second) performers += (performers.empty() ? "" : " ") + id;
+    }
+    std::printf("  %-5s %5lld windows, %5lld samples; performers: %s\n", split,
+                static_cast<long long>(w != c.windows.end() ? w->second : 0),
+                static_cast<long long>(s != c.samples.end() ? s->second : 0),
+                performers.empty() ? "-" : performers.c_str());
+  }
+}
+
 absl::Status RunBuild(const DataArgs& args) {
   if (args.out.empty()) return absl::InvalidArgumentError("--out DIR is required");
+  const CaptureArgs& capture = args.capture;
+  if (!capture.bvh_dirs.empty() && args.source == "amass") {
+    return absl::InvalidArgumentError("--bvh-dir mixes real capture into --source procedural only");
+  }
   SMD_ASSIGN_OR_RETURN(BodyModel body, LoadBody(args));
   SMD_ASSIGN_OR_RETURN(SpectralBasis basis, LoadCachedBasis(body, args.build.k, args.cache_dir));
 
+  DatasetBuildOptions options = args.build;
+  std::vector<std::unique_ptr<MotionSource>> parts;  // what a mixed `source` reads; outlives it
   std::unique_ptr<MotionSource> source;
   if (args.source == "procedural") {
     ProceduralSourceOptions o;
@@ -77,21 +163,27 @@ absl::Status RunBuild(const DataArgs& args) {
     o.clips_per_action = args.clips > 0 ? std::max(1, (args.clips + per - 1) / per) : 3;
     o.seed = args.build.seed;
     o.fps = args.build.fps;
-    source = std::make_unique<ProceduralMotionSource>(body, o);
+    auto procedural = std::make_unique<ProceduralMotionSource>(body, o);
+    if (capture.bvh_dirs.empty()) {
+      source = std::move(procedural);
+    } else {
+      CaptureManifest plan;
+      SMD_ASSIGN_OR_RETURN(source, MixedSource(body, args, std::move(procedural), &parts, &plan));
+      options.capture = std::move(plan);
+    }
   } else if (args.source == "bvh") {
-    if (args.bvh_dir.empty() || args.mappings.empty()) {
-      return absl::InvalidArgumentError("--source bvh needs --bvh-dir DIR and --mapping FILE.json");
+    if (capture.bvh_dirs.size() != 1 || capture.mappings.empty()) {
+      return absl::InvalidArgumentError(
+          "--source bvh needs one --bvh-dir DIR and --mapping FILE.json (to mix several "
+          "folders into procedural motion: --source procedural --bvh-dir ...)");
     }
-    std::vector<JointMapping> mappings;
-    for (const std::string& file : args.mappings) {
-      SMD_ASSIGN_OR_RETURN(JointMapping mapping, ReadJointMapping(file));
-      mappings.push_back(std::move(mapping));
-    }
+    SMD_ASSIGN_OR_RETURN(std::vector<JointMapping> mappings, ReadMappings(capture.mappings));
     RetargetOptions o;
     o.fps = args.build.fps;
     o.drop_first_frame = true;  // the CMU conversions start with a T-pose frame
-    SMD_ASSIGN_OR_RETURN(source, BvhDirectorySource::Create(body, args.bvh_dir, std::move(mappings),
-                                                            args.descriptions, o));
+    const std::string& dir = capture.bvh_dirs[0];
+    SMD_ASSIGN_OR_RETURN(source, BvhDirectorySource::Create(body, dir, std::move(mappings),
+                                                            FolderDescriptions(dir, capture.descriptions), o));
   } else {
     if (args.amass_dir.empty()) return absl::InvalidArgumentError("--source amass needs --amass-dir");
     AmassOptions o;
@@ -100,7 +192,6 @@ absl::Status RunBuild(const DataArgs& args) {
   }
   spdlog::info("source {}: {} clips", source->name(), source->num_clips());
 
-  DatasetBuildOptions options = args.build;
   options.out_dir = args.out;
   options.progress = !args.no_progress;
   // Parallelism comes from the clip workers; LibTorch's own pool would oversubscribe.
@@ -117,6 +208,10 @@ absl::Status RunBuild(const DataArgs& args) {
               "canonicalise+transform %.1f; write %.1f s\n",
               r.wall_seconds, r.clips_read / std::max(r.wall_seconds, 1e-9), r.source_seconds,
               r.pose_seconds, r.transform_seconds, r.write_seconds);
+  if (options.capture.has_value()) {
+    SMD_ASSIGN_OR_RETURN(Dataset data, OpenDataset(args.out));
+    PrintCapture(*data.manifest().capture, options.mirror);
+  }
   return absl::OkStatus();
 }
 
@@ -156,6 +251,10 @@ absl::Status RunInfo(const DataArgs& args) {
   }
   uint64_t bytes = m.stats_bytes + m.subjects_bytes;
   for (const ShardInfo& s : m.shards) bytes += s.bytes;
+  if (m.capture.has_value()) {
+    std::printf("\n");
+    PrintCapture(*m.capture, m.mirrored);
+  }
   std::printf("\nfiles: %zu shards, %.1f MB in all (subjects %.1f MB, stats %.1f kB)\n",
               m.shards.size(), bytes / 1e6, m.subjects_bytes / 1e6, m.stats_bytes / 1e3);
   return absl::OkStatus();
@@ -215,11 +314,13 @@ void AddDataCommand(CLI::App& app, int* exit_code) {
   build->add_flag("--mirror", args->build.mirror, "add mirrored subjects (<id>~m)");
   build->add_option("--threads", args->build.num_threads, "worker threads")->capture_default_str();
   build->add_option("--body", args->body, "body model (.smdbody); default: the procedural body");
-  build->add_option("--bvh-dir", args->bvh_dir, "bvh: directory of .bvh files");
-  build->add_option("--descriptions", args->descriptions, "bvh: clip descriptions TSV");
-  build->add_option("--mapping", args->mappings,
-                    "bvh: joint mapping JSON; repeat for folders mixing skeletons (the first "
-                    "that fits each clip is used)");
+  // --bvh-dir, --descriptions, --captions, --mapping as smd train-evaluator reads them.
+  AddCaptureOptions(build, &args->capture);
+  build->add_option("--capture-weight", args->capture_weight,
+                    "procedural with --bvh-dir: the fraction of training samples (and so of "
+                    "training draws) that are real capture windows, in [0, 1)")
+      ->check(CLI::Range(0.0, 0.999999))
+      ->capture_default_str();
   build->add_option("--amass-dir", args->amass_dir, "amass: directory of AMASS .npz files");
   build->add_option("--smpl-model", args->smpl_model, "amass: SMPL/SMPL-H model .npz");
   build->add_option("--cache", args->cache_dir, "basis cache directory")->capture_default_str();
