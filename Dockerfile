@@ -49,6 +49,7 @@ RUN prefix=""; if [ -d /opt/libtorch ]; then prefix="-DCMAKE_PREFIX_PATH=/opt/li
     cp build/server/smd-server build/client/smd-client build/tools/smd /out/bin/ && \
     strip --strip-debug /out/bin/* && \
     cp models/smd-default.smdmodel /out/models/ && \
+    cp -r /usr/share/wordnet /out/wordnet && \
     ldd /out/bin/* | awk '$2 == "=>" && $3 ~ /^\// {print $3}' | sort -u | \
       grep -v -E '/(libc|libm|libpthread|libdl|librt|ld-linux[^/]*)\.so' | \
       xargs -I{} cp -L {} /out/lib/
@@ -57,6 +58,8 @@ FROM ${BASE} AS runtime
 COPY --from=builder /out/lib/ /usr/local/lib/smd/
 COPY --from=builder /out/bin/ /usr/local/bin/
 COPY --from=builder /out/models/ /opt/smd/models/
+# WordNet's database (wordnet-base): the server maps prompts' unknown words through it.
+COPY --from=builder /out/wordnet/ /usr/share/wordnet/
 RUN echo /usr/local/lib/smd > /etc/ld.so.conf.d/smd.conf && ldconfig && \
     useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin smd && \
     ! ldd /usr/local/bin/smd-server /usr/local/bin/smd-client /usr/local/bin/smd | grep 'not found'

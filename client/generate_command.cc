@@ -32,6 +32,9 @@ absl::Status Generate(const ConnectionOptions& options, const GenerateArgs& args
       connection, request, [&](const v1::Progress& p) { bar.Update(p.step(), p.steps()); });
   bar.Finish();
   SMD_RETURN_IF_ERROR(streamed.status());
+  // What the server served other than asked (words mapped through WordNet, words it does
+  // not know): the user should see it beside the motion.
+  for (const std::string& warning : streamed->accepted.warnings()) std::fprintf(stderr, "warning: %s\n", warning.c_str());
   SMD_ASSIGN_OR_RETURN(MeshMotion motion, ToMeshMotion(*streamed, body, info.fps()));
   SMD_RETURN_IF_ERROR(WriteMotion(motion, args.out));
   std::printf("wrote %s: %d frames at %.0f fps, seed %llu, %d steps, %.2f s (queued %.2f s)\n",

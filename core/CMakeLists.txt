@@ -9,6 +9,11 @@ add_library(smd_core ${SMD_CORE_SOURCES})
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 target_include_directories(smd_core PUBLIC ${PROJECT_SOURCE_DIR})
+# WordNet (wordnet-dev: a static libwordnet and wn.h; wordnet-base: the database) maps a
+# prompt's unknown words onto a model's vocabulary (core/text/prompt_mapper.h).
+find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
+find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
+target_include_directories(smd_core PRIVATE ${WORDNET_INCLUDE_DIR})
 # EIGEN_USE_BLAS sends Eigen's dense products (Spectra's restarts, the transforms) to
 # OpenBLAS: several times faster on these machines than Eigen's own kernels. It must be
 # the same in every translation unit that sees Eigen, hence PUBLIC.
@@ -25,6 +30,7 @@ target_link_libraries(smd_core
     TinyGLTF::TinyGLTF
     PkgConfig::LIBZIP
     ZLIB::ZLIB
+    ${WORDNET_LIBRARY}
     ${LAPACKE_LIBRARY}
     ${BLAS_LIBRARIES}
     ${CMAKE_DL_LIBS}

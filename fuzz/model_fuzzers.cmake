@@ -23,6 +23,8 @@ add_library(smd_fuzz_model OBJECT
   ${SMD_ROOT}/core/model/stae.cc
   ${SMD_ROOT}/core/model/text_vocabulary.cc
   ${SMD_ROOT}/core/model/torchscript_text_encoder.cc
+  ${SMD_ROOT}/core/text/prompt_mapper.cc
+  ${SMD_ROOT}/core/text/wordnet.cc
   ${SMD_ROOT}/core/body/body_model.cc
   ${SMD_ROOT}/core/diffusion/guidance.cc
   ${SMD_ROOT}/core/diffusion/noise_schedule.cc
@@ -45,12 +47,14 @@ add_library(smd_fuzz_model OBJECT
   ${SMD_ROOT}/core/eval/embedding_metrics.cc
   ${SMD_ROOT}/server/request_validation.cc
   ${SMD_FUZZ_PROTO_OUT}/smd/v1/smd.pb.cc)
-target_include_directories(smd_fuzz_model PUBLIC ${SMD_FUZZ_PROTO_OUT})
+find_library(WORDNET_LIBRARY NAMES wordnet REQUIRED)
+find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
+target_include_directories(smd_fuzz_model PUBLIC ${SMD_FUZZ_PROTO_OUT} ${WORDNET_INCLUDE_DIR})
 target_compile_options(smd_fuzz_model PRIVATE ${SMD_FUZZ_INSTRUMENT})
 target_link_libraries(smd_fuzz_model PUBLIC
   smd_fuzz_parsers
   Spectra::Spectra spdlog::spdlog ${TORCH_LIBRARIES} protobuf::libprotobuf
-  ${LAPACKE_LIBRARY} ${BLAS_LIBRARIES} ${CMAKE_DL_LIBS})
+  ${LAPACKE_LIBRARY} ${BLAS_LIBRARIES} ${CMAKE_DL_LIBS} ${WORDNET_LIBRARY})
 smd_add_fuzzer(model_bundle_fuzzer model_bundle_fuzzer.cc LIBS smd_fuzz_model)
 smd_add_fuzzer(generate_request_fuzzer generate_request_fuzzer.cc LIBS smd_fuzz_model)
 smd_add_fuzzer(evaluator_fuzzer evaluator_fuzzer.cc LIBS smd_fuzz_model)

@@ -16,6 +16,8 @@
 #   libzip         - the ZIP container of .npz files (SMPL models, AMASS, NPZ export)
 #   tinygltf       - glTF 2.0 (.glb) motion export
 #   grpc/protobuf  - smd-server and smd-client (gRPC 1.51, Protobuf 3.21, protoc plugin)
+#   wordnet        - open-vocabulary prompts: unknown words map onto the model's vocabulary
+#                    through synonyms, derived forms and hypernyms (libwordnet + its database)
 #   prometheus-cpp - the server's metrics registry and /metrics endpoint (prometheus-cpp-dev;
 #                    there is no libprometheus-cpp-dev)
 #   cpp-httplib    - tests: the HTTP client that scrapes /metrics and queries Prometheus
@@ -44,6 +46,7 @@ build_packages=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev libtinygltf-dev libzip-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   prometheus-cpp-dev
+  wordnet-dev wordnet-base
 )
 test_packages=(
   openssl prometheus python3-grpcio python3-protobuf libcpp-httplib-dev

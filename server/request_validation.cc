@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "core/model/text_vocabulary.h"
 
 namespace smd::server {
@@ -91,29 +92,32 @@ std::string QuotedList(const std::vector<std::string>& words) {
   return out;
 }
 
-// The text's words checked against what the trained text encoder knows: all unknown is
-// refused (the motion would ignore the prompt entirely), some unknown is served with a
-// warning. A bundle with an external (open-vocabulary) text encoder knows every word.
+// The text's words checked against what the trained text encoder knows, after WordNet
+// has mapped the unknown ones onto known ones (bundle.prompt_mapper): none known is
+// refused (the motion would ignore the prompt entirely); mapped words and words still
+// unknown are served with a warning each. A bundle with an external (open-vocabulary)
+// text encoder knows every word.
 absl::Status CheckTextWords(const std::string& text, const ModelBundle& bundle, GenerationSpec* spec) {
   const std::vector<std::string> words = TokenizeCaption(text);
   if (words.empty()) return Invalid("text", "has no words");
   if (bundle.external_text != nullptr) return absl::OkStatus();
   const int max_tokens = bundle.config.text_max_tokens;
-  const size_t read = std::min(words.size(), static_cast<size_t>(max_tokens));
-  std::vector<std::string> unknown;  // distinct, in order
-  size_t unknown_read = 0;
-  for (size_t i = 0; i < read; ++i) {
-    if (bundle.vocabulary.Encode(words[i], 1).front() != TextVocabulary::kUnknown) continue;
-    ++unknown_read;
-    if (std::find(unknown.begin(), unknown.end(), words[i]) == unknown.end()) unknown.push_back(words[i]);
-  }
-  if (unknown_read == read) {
-    return Invalid("text", absl::StrCat("no word is known to the model: ", QuotedList(unknown),
-                                        " (it knows the ", bundle.vocabulary.words().size(),
+  // Only the words the encoder reads count: the first max_tokens.
+  std::vector<std::string> read(words.begin(), words.begin() + std::min<size_t>(words.size(), max_tokens));
+  const PromptMapper no_mapping(bundle.vocabulary, nullptr);
+  const PromptMapper& mapper = bundle.prompt_mapper != nullptr ? *bundle.prompt_mapper : no_mapping;
+  const MappedPrompt mapped = mapper.Map(absl::StrJoin(read, " "));
+  if (mapped.known_words == 0) {
+    return Invalid("text", absl::StrCat("no word is known to the model or maps onto one through WordNet: ",
+                                        QuotedList(mapped.unmapped), " (it knows the ", bundle.vocabulary.words().size(),
                                         " words of its training captions; GetModelInfo lists its actions)"));
   }
-  if (!unknown.empty()) {
-    spec->warnings.push_back(absl::StrCat("text: words unknown to the model carry no meaning: ", QuotedList(unknown)));
+  if (!mapped.mapped.empty()) {
+    spec->warnings.push_back(
+        absl::StrCat("text: words mapped through WordNet: ", PromptMapper::DescribeMappings(mapped.mapped)));
+  }
+  if (!mapped.unmapped.empty()) {
+    spec->warnings.push_back(absl::StrCat("text: words unknown to the model carry no meaning: ", QuotedList(mapped.unmapped)));
   }
   if (static_cast<int>(words.size()) > max_tokens) {
     spec->warnings.push_back(absl::StrCat("text: only the first ", max_tokens, " of its ", words.size(),

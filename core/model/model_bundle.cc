@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -305,6 +306,11 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                                                 b.config.num_actions, " actions")));
   SMD_ASSIGN_OR_RETURN(b.vocabulary, TextVocabulary::FromWords(
                                          meta.value("vocabulary", std::vector<std::string>{})));
+  if (b.config.external_text_dim == 0) {
+    absl::StatusOr<const WordNet*> wordnet = WordNet::Open();
+    if (!wordnet.ok()) spdlog::warn("{}: prompts are not mapped through WordNet: {}", path, std::string(wordnet.status().message()));
+    b.prompt_mapper = std::make_shared<const PromptMapper>(b.vocabulary, wordnet.ok() ? *wordnet : nullptr);
+  }
   b.body.body_model_id = meta.value("body_model_id", "");
   SMD_ASSIGN_OR_RETURN(b.body.body_model_hash, ParseHex(meta, "body_model_hash", path));
   SMD_ASSIGN_OR_RETURN(b.body.topology_hash, ParseHex(meta, "topology_hash", path));

@@ -40,6 +40,7 @@
 #include "core/spectral/spectral_basis.h"
 #include "core/model/normalizer.h"
 #include "core/motion/foot_locking.h"
+#include "core/text/prompt_mapper.h"
 
 namespace smd {
 
@@ -120,6 +121,10 @@ struct ModelBundle {
   // Set when config.external_text_dim > 0: texts go through this module instead of the
   // trained text encoder (its bytes are stored in the bundle).
   std::shared_ptr<TorchScriptTextEncoder> external_text;
+  // Maps a prompt's words that `vocabulary` lacks onto ones it has, through WordNet
+  // (core/text/prompt_mapper.h). Set by LoadModelBundle for a bundle with its own text
+  // encoder; without WordNet's database it maps nothing (and the loader says so).
+  std::shared_ptr<const PromptMapper> prompt_mapper;
   Stae stae{nullptr};
   DynamicEncoder dynamic{nullptr};
   Normalizer normalizer;

@@ -98,7 +98,9 @@ absl::StatusOr<torch::Tensor> MotionGenerator::TextEmbeddings(const std::vector<
   std::vector<std::vector<int64_t>> ids;
   size_t longest = 1;
   for (const std::string& text : texts) {
-    ids.push_back(bundle_->vocabulary.Encode(text, bundle_->config.text_max_tokens));
+    // Words the model never saw stand for the nearest ones it knows (WordNet).
+    const std::string mapped = bundle_->prompt_mapper != nullptr ? bundle_->prompt_mapper->Map(text).text : text;
+    ids.push_back(bundle_->vocabulary.Encode(mapped, bundle_->config.text_max_tokens));
     longest = std::max(longest, ids.back().size());
   }
   std::vector<int64_t> flat(texts.size() * longest, TextVocabulary::kPad);

@@ -72,7 +72,8 @@ class MotionGenerator {
   // checks faces with CheckBundleTopology). INVALID_ARGUMENT naming "mesh" for a wrong
   // vertex count or non-finite coordinates.
   absl::StatusOr<torch::Tensor> ShapeEmbedding(const Vertices& vertices);
-  // z_d [latent]. INVALID_ARGUMENT for an empty text or an unknown action.
+  // z_d [latent]. INVALID_ARGUMENT for an empty text or an unknown action. A text's words
+  // that the model does not know are mapped onto ones it does (bundle.prompt_mapper).
   absl::StatusOr<torch::Tensor> TextEmbedding(const std::string& text);
   absl::StatusOr<torch::Tensor> ActionEmbedding(const std::string& action);
 

@@ -84,6 +84,11 @@ absl::StatusOr<MotionTrainingSet> MotionTrainingSet::Load(const Dataset& dataset
   return set;
 }
 
+void MotionTrainingSet::AddCaptions(size_t index, const std::vector<std::string>& more) {
+  std::vector<std::string>& captions = samples_[index].captions;
+  captions.insert(captions.end(), more.begin(), more.end());
+}
+
 std::vector<std::string> MotionTrainingSet::AllCaptions() const {
   std::vector<std::string> all;
   for (const TrainingSample& s : samples_) all.insert(all.end(), s.captions.begin(), s.captions.end());

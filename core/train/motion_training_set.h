@@ -64,6 +64,8 @@ class MotionTrainingSet {
   const std::vector<TrainingSample>& samples() const { return samples_; }
   const std::vector<TrainingSubject>& subjects() const { return subjects_; }
   std::vector<std::string> AllCaptions() const;
+  // Adds `more` to sample `index`'s captions (paraphrases). REQUIRES: index < samples().size().
+  void AddCaptions(size_t index, const std::vector<std::string>& more);
   // Mean and std [3] of the root translation row in the denoiser's velocity form
   // (core/model/root_trajectory.h) over every frame but the first of every window (the
   // first is zero by construction); std floored at 1 mm so a still dataset stays finite.

@@ -27,6 +27,7 @@ void BindTrain(JsonFields& f, TrainConfig* c) {
   f.Uint64("seed", &c->seed);
   f.Float("drop_dynamic", &c->drop_dynamic).Float("drop_shape", &c->drop_shape);
   f.Float("text_fraction", &c->text_fraction).Float("word_dropout", &c->word_dropout);
+  f.Int("paraphrases", &c->paraphrases);
   f.Int("min_frames", &c->min_frames).Int("max_frames", &c->max_frames);
   f.Object("weights", [c](JsonFields& n) { BindWeights(n, &c->weights); });
 }
@@ -130,6 +131,7 @@ absl::Status ValidateTrainConfig(const TrainConfig& c) {
                 absl::StrCat("need 2 <= min_frames <= max_frames <= model.max_frames (",
                              c.model.max_frames, ")"));
   }
+  if (c.paraphrases < 0 || c.paraphrases > 8) return fail("paraphrases", "must be in [0, 8]");
   for (float p : {c.drop_dynamic, c.drop_shape, c.text_fraction, c.word_dropout}) {
     if (!(p >= 0 && p <= 1)) return fail("drop_*/text_fraction/word_dropout", "must be in [0, 1]");
   }

@@ -50,6 +50,9 @@ struct TrainConfig {
   float drop_shape = 0.1f;
   float text_fraction = 0.5f;  // samples conditioned on text; the rest on their action
   float word_dropout = 0.05f;  // words replaced by <unk>, so unknown words are familiar
+  // WordNet paraphrases added per training caption (core/text/caption_paraphraser.h), so
+  // the text encoder learns words beyond the captions' own; 0: none. Needs WordNet.
+  int paraphrases = 0;
   int min_frames = 40;
   int max_frames = 120;
   LossWeights weights;

@@ -19,6 +19,7 @@
 #include "core/model/archive_file.h"
 #include "core/model/model_bundle.h"
 #include "core/spectral/tensor_transform.h"
+#include "core/text/caption_paraphraser.h"
 #include "core/train/ema.h"
 #include "core/train/losses.h"
 #include "core/train/motion_training_set.h"
@@ -229,6 +230,29 @@ absl::StatusOr<TrainConfig> Resolve(TrainConfig c, const Dataset& dataset, const
   return c;
 }
 
+// `per_caption` WordNet paraphrases of every caption of the training set, the same on
+// every run with the same seed (a resumed run rebuilds the same vocabulary).
+absl::Status AddParaphrases(int per_caption, uint64_t seed, MotionTrainingSet* set) {
+  absl::StatusOr<const WordNet*> wordnet = WordNet::Open();
+  if (!wordnet.ok()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("paraphrases: ", per_caption, " per caption needs WordNet: ", wordnet.status().message()));
+  }
+  const CaptionParaphraser paraphraser(*wordnet);
+  size_t added = 0, captions = 0;
+  for (size_t i = 0; i < set->samples().size(); ++i) {
+    std::vector<std::string> more;
+    for (const std::string& caption : set->samples()[i].captions) {
+      for (std::string& p : paraphraser.Paraphrase(caption, seed, per_caption)) more.push_back(std::move(p));
+      ++captions;
+    }
+    added += more.size();
+    set->AddCaptions(i, more);
+  }
+  spdlog::info("paraphrases: {} added to {} captions through WordNet", added, captions);
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const BodyModel& body,
@@ -285,6 +309,7 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
   } else {
     return val.status();
   }
+  if (c.paraphrases > 0) SMD_RETURN_IF_ERROR(AddParaphrases(c.paraphrases, c.seed, &run.train));
   run.vocabulary = TextVocabulary::Build(run.train.AllCaptions());
   run.external_text = external_text;
   run.train_shapes = EmbedSubjects(shape, run.train, device);

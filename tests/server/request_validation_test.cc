@@ -14,6 +14,7 @@
 
 #include "core/model/model_bundle.h"
 #include "tests/server/motion_call.h"
+#include "tests/testing/wordnet.h"
 
 namespace smd::server {
 namespace {
@@ -139,6 +140,24 @@ TEST(RequestValidation, TextAndAction) {
   absl::StatusOr<GenerationSpec> spec = ValidateGenerateRequest(r, Bundle(), ServerLimits{});
   ASSERT_FALSE(spec.ok());
   EXPECT_NE(spec.status().message().find("\"zorblax\", \"quuxly\""), std::string::npos) << spec.status();
+}
+
+TEST(RequestValidation, UnknownWordsMapThroughWordNetWithAWarningNamingTheMapping) {
+  SMD_WORDNET_OR_SKIP(wordnet);
+  const GenerationSpec spec =
+      ExpectAccepted([](auto* r) { r->set_text("a woman saunters forward"); }, "a paraphrase");
+  ASSERT_EQ(spec.warnings.size(), 1u);
+  EXPECT_EQ(spec.warnings[0].rfind("text: words mapped through WordNet: \"saunters\" -> \"", 0), 0u)
+      << spec.warnings[0];
+  EXPECT_EQ(spec.text, "a woman saunters forward");  // the request's own text; the generator maps it
+  // A prompt that is all paraphrase is served, not refused.
+  ExpectAccepted([](auto* r) { r->set_text("he bolts"); }, "all mapped");
+  // Nonsense still maps to nothing: refused, saying WordNet found nothing either.
+  v1::GenerateMotionRequest r = Valid();
+  r.set_text("zorblax quuxly");
+  absl::StatusOr<GenerationSpec> refused = ValidateGenerateRequest(r, Bundle(), ServerLimits{});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("maps onto one through WordNet"), std::string::npos) << refused.status();
 }
 
 TEST(RequestValidation, LengthAndRate) {

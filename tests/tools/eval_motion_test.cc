@@ -88,6 +88,8 @@ TEST(SmdEvalMotion, ScoresAUsersPromptsAndNamesABadPromptsFile) {
   {
     std::ofstream(dir + "/prompts.txt") << "# mine\na person walks forward\n\na person jumps\na person waves\n";
     std::ofstream(dir + "/empty.txt") << "# nothing here\n\n";
+    std::ofstream(dir + "/actions.tsv") << "walk\ta woman saunters forward\nrun\the bolts\nwave\ta man waves\n";
+    std::ofstream(dir + "/bad-action.tsv") << "walk\ta woman saunters\nmoonwalk\the glides backwards\n";
   }
   auto run = [&](const std::string& prompts, const std::string& out) {
     const std::string command = absl::StrCat(
@@ -110,6 +112,23 @@ TEST(SmdEvalMotion, ScoresAUsersPromptsAndNamesABadPromptsFile) {
   const std::string message = ReadAll(dir + "/empty.log");
   EXPECT_TRUE(WIFEXITED(bad) && WEXITSTATUS(bad) != 0) << message;
   EXPECT_NE(message.find(dir + "/empty.txt: no prompts"), std::string::npos) << message;
+  // Plain prompts name no action: no text accuracy.
+  EXPECT_TRUE(generated["text_action_accuracy"].is_null());
+
+  // ACTION<TAB>PROMPT: the classifier scores the motions against the prompts' actions.
+  const int scored = run(dir + "/actions.tsv", "actions");
+  ASSERT_TRUE(WIFEXITED(scored) && WEXITSTATUS(scored) == 0) << ReadAll(dir + "/actions.log");
+  const nlohmann::json a = nlohmann::json::parse(ReadAll(dir + "/actions.json"));
+  const double accuracy = a["rows"][1]["text_action_accuracy"]["mean"].get<double>();
+  EXPECT_GE(accuracy, 0);
+  EXPECT_LE(accuracy, 1);
+  EXPECT_DOUBLE_EQ(a["rows"][0]["text_action_accuracy"]["mean"].get<double>(), 1.0);  // Real: its own clips
+  EXPECT_NE(ReadAll(dir + "/actions.log").find("text acc."), std::string::npos);
+
+  const int unknown = run(dir + "/bad-action.tsv", "bad-action");
+  const std::string refusal = ReadAll(dir + "/bad-action.log");
+  EXPECT_TRUE(WIFEXITED(unknown) && WEXITSTATUS(unknown) != 0) << refusal;
+  EXPECT_NE(refusal.find(dir + "/bad-action.tsv:2: \"moonwalk\" is not an action"), std::string::npos) << refusal;
 }
 
 // --bvh-dir: the CMU clips of held-out performers join the test set (and as many of the

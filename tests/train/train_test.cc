@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -22,6 +23,7 @@
 #include "tests/data/sine_motion.h"
 #include "tests/model/scripted_text_module.h"
 #include "tests/testing/procedural_bodies.h"
+#include "tests/testing/wordnet.h"
 
 namespace smd {
 namespace {
@@ -334,6 +336,37 @@ TEST(Trainer, ResumeIsExact) {
   EXPECT_EQ(TrainDenoiser(other, *fx.body, fx.basis, torch::kCPU, false).status().code(),
             absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(*ReadFileToString(resumed.out + "/config.json"), recorded);  // the run's record is kept
+}
+
+// Paraphrases of the captions (WordNet) widen the text encoder's vocabulary beyond the
+// captions' own words, the same on every run; bad counts are refused.
+TEST(Trainer, ParaphrasesAddWordsToTheVocabulary) {
+  SMD_WORDNET_OR_SKIP(wordnet);
+  const Fixture& fx = Shared();
+  TrainConfig plain = TinyTrainConfig(TempDir("no_paraphrases"));
+  plain.steps = 2;
+  TrainConfig paraphrased = plain;
+  paraphrased.out = TempDir("paraphrases");
+  paraphrased.paraphrases = 2;
+  ASSERT_TRUE(TrainDenoiser(plain, *fx.body, fx.basis, torch::kCPU, false).ok());
+  ASSERT_TRUE(TrainDenoiser(paraphrased, *fx.body, fx.basis, torch::kCPU, false).ok());
+  const ModelBundle a = *LoadModelBundle(plain.out + "/" + kBundleFileName, torch::kCPU);
+  const ModelBundle b = *LoadModelBundle(paraphrased.out + "/" + kBundleFileName, torch::kCPU);
+  EXPECT_GT(b.vocabulary.words().size(), a.vocabulary.words().size());
+  for (const std::string& w : a.vocabulary.words()) {
+    EXPECT_NE(std::find(b.vocabulary.words().begin(), b.vocabulary.words().end(), w), b.vocabulary.words().end()) << w;
+  }
+  TrainConfig again = paraphrased;
+  again.out = TempDir("paraphrases_again");
+  ASSERT_TRUE(TrainDenoiser(again, *fx.body, fx.basis, torch::kCPU, false).ok());
+  EXPECT_EQ(LoadModelBundle(again.out + "/" + kBundleFileName, torch::kCPU)->vocabulary.words(), b.vocabulary.words());
+  for (int bad : {-1, 9}) {
+    TrainConfig c = paraphrased;
+    c.paraphrases = bad;
+    const absl::Status refused = ValidateTrainConfig(c);
+    EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_NE(refused.message().find("paraphrases"), std::string::npos) << refused;
+  }
 }
 
 // A model trained with an external TorchScript text encoder carries it in its bundle and

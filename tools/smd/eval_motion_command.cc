@@ -29,6 +29,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "core/body/body_forward.h"
@@ -121,12 +122,35 @@ absl::StatusOr<std::vector<Config>> Configs(const EvalMotionArgs& args, const Mo
   return configs;
 }
 
-absl::StatusOr<std::vector<std::string>> ReadPrompts(const std::string& path) {
+// A --prompts line: the text, and the action it describes when the line says so.
+struct Prompt {
+  std::string action;  // empty: none given
+  std::string text;
+};
+
+// One prompt per line, "TEXT" or "ACTION<TAB>TEXT"; '#' starts a comment line. The actions
+// must be the evaluator's, whose classifier scores the motions against them.
+absl::StatusOr<std::vector<Prompt>> ReadPrompts(const std::string& path, const std::vector<std::string>& actions) {
   SMD_ASSIGN_OR_RETURN(std::string text, ReadFileToString(path));
-  std::vector<std::string> prompts;
+  std::vector<Prompt> prompts;
+  int number = 0;
   for (absl::string_view line : absl::StrSplit(text, '\n')) {
+    ++number;
     line = absl::StripAsciiWhitespace(line);
-    if (!line.empty() && line[0] != '#') prompts.emplace_back(line);
+    if (line.empty() || line[0] == '#') continue;
+    Prompt p;
+    if (size_t tab = line.find('\t'); tab != absl::string_view::npos) {
+      p.action = std::string(absl::StripAsciiWhitespace(line.substr(0, tab)));
+      line = absl::StripAsciiWhitespace(line.substr(tab + 1));
+      if (std::find(actions.begin(), actions.end(), p.action) == actions.end()) {
+        return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": \"", p.action,
+                                                       "\" is not an action of the evaluator (",
+                                                       absl::StrJoin(actions, ", "), ")"));
+      }
+    }
+    if (line.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": no text after the action"));
+    p.text = std::string(line);
+    prompts.push_back(std::move(p));
   }
   if (prompts.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no prompts (one per line)"));
   return prompts;
@@ -186,7 +210,7 @@ struct Pooled {
 // The learnt metrics of one draw.
 struct Draw {
   double fid = NAN, top[3] = {NAN, NAN, NAN}, mm_dist = NAN, diversity = NAN, multimodality = NAN, accuracy = NAN,
-         action_fid = NAN;
+         action_fid = NAN, text_accuracy = NAN;
 };
 
 Interval Over(const std::vector<Draw>& draws, double Draw::*field) {
@@ -210,6 +234,7 @@ void FillDraws(const std::vector<Draw>& draws, MotionEvalRow* row) {
   row->multimodality = Over(draws, &Draw::multimodality);
   row->accuracy = Over(draws, &Draw::accuracy);
   row->action_fid = Over(draws, &Draw::action_fid);
+  row->text_accuracy = Over(draws, &Draw::text_accuracy);
 }
 
 // A row's figures from its draws, its pooled motions and its shape consistency.
@@ -234,30 +259,27 @@ absl::Status TextMetrics(const Embeddings& motions, const Embeddings& texts, uin
   return absl::OkStatus();
 }
 
-// The evaluator's index of each clip's action (-1 if it has none of the evaluator's).
-std::vector<int> ActionIndices(const MotionEvaluator& e, const std::vector<const EvalClip*>& clips) {
-  std::vector<int> out;
-  for (const EvalClip* c : clips) {
-    auto it = std::find(e.action_names.begin(), e.action_names.end(), c->action);
-    out.push_back(it == e.action_names.end() ? -1 : static_cast<int>(it - e.action_names.begin()));
-  }
+std::vector<std::string> ActionsOf(const std::vector<const EvalClip*>& clips) {
+  std::vector<std::string> out;
+  for (const EvalClip* c : clips) out.push_back(c->action);
   return out;
 }
 
-// Classifier accuracy of embeddings against their clips' actions, counted per action into
-// `pooled` when given.
-double Recognition(MotionEvaluator& e, const torch::Tensor& embeddings, const std::vector<const EvalClip*>& clips,
+// Classifier accuracy of embeddings against the actions they should show (an action the
+// evaluator does not know, or none, is not counted), counted per action into `pooled`
+// when given.
+double Recognition(MotionEvaluator& e, const torch::Tensor& embeddings, const std::vector<std::string>& actions,
                    Pooled* pooled) {
   const torch::Tensor predicted = e.Classify(embeddings).to(torch::kCPU);
-  const std::vector<int> truth = ActionIndices(e, clips);
   int correct = 0, labelled = 0;
-  for (size_t i = 0; i < clips.size(); ++i) {
-    if (truth[i] < 0) continue;
-    const bool ok = predicted[static_cast<int64_t>(i)].item<int64_t>() == truth[i];
+  for (size_t i = 0; i < actions.size(); ++i) {
+    auto it = std::find(e.action_names.begin(), e.action_names.end(), actions[i]);
+    if (it == e.action_names.end()) continue;
+    const bool ok = predicted[static_cast<int64_t>(i)].item<int64_t>() == it - e.action_names.begin();
     correct += ok;
     ++labelled;
     if (pooled != nullptr) {
-      auto& c = pooled->recognised[clips[i]->action];
+      auto& c = pooled->recognised[actions[i]];
       c.first += ok;
       ++c.second;
     }
@@ -280,9 +302,9 @@ absl::Status Run(const EvalMotionArgs& args) {
   }
   SMD_RETURN_IF_ERROR(CheckBundleTopology(bundle, body.TemplateMesh()));
   SMD_ASSIGN_OR_RETURN(std::vector<Config> configs, Configs(args, bundle));
-  std::vector<std::string> prompts;
+  std::vector<Prompt> prompts;
   if (!args.prompts.empty()) {
-    SMD_ASSIGN_OR_RETURN(prompts, ReadPrompts(args.prompts));
+    SMD_ASSIGN_OR_RETURN(prompts, ReadPrompts(args.prompts, evaluator.action_names));
   }
   SMD_ASSIGN_OR_RETURN(BodyModelTensors tensors, BodyModelTensors::Create(body, c10::Device(c10::kCPU)));
 
@@ -367,7 +389,8 @@ absl::Status Run(const EvalMotionArgs& args) {
       Draw& d = draws[static_cast<size_t>(r)];
       d.fid = fid;
       SMD_RETURN_IF_ERROR(TextMetrics(real_test, ToEmbeddings(evaluator.EmbedTexts(captions)), args.seed + r, &d));
-      d.accuracy = Recognition(evaluator, test_embedding, all, r == 0 ? &pooled : nullptr);
+      d.accuracy = Recognition(evaluator, test_embedding, ActionsOf(all), r == 0 ? &pooled : nullptr);
+      d.text_accuracy = d.accuracy;  // the clips are their own motions
       d.action_fid = d.fid;
     }
     for (size_t i = 0; i < test.size(); ++i) {
@@ -417,16 +440,18 @@ absl::Status Run(const EvalMotionArgs& args) {
       Draw& d = draws[static_cast<size_t>(r)];
       const uint64_t base = uint64_t{args.seed} * 1000003u + uint64_t(r) * 100003u;
       // Texts: each clip's next caption, or the prompts on the test bodies in turn.
-      std::vector<std::string> texts;
+      std::vector<std::string> texts, text_actions;
       std::vector<int> text_body;
       if (prompts.empty()) {
         for (size_t i = 0; i < test.size(); ++i) {
           texts.push_back(test[i].captions[static_cast<size_t>(r) % test[i].captions.size()]);
+          text_actions.push_back(test[i].action);
           text_body.push_back(static_cast<int>(i));
         }
       } else {
         for (size_t i = 0; i < prompts.size(); ++i) {
-          texts.push_back(prompts[i]);
+          texts.push_back(prompts[i].text);
+          text_actions.push_back(prompts[i].action);
           text_body.push_back(static_cast<int>((i + static_cast<size_t>(r)) % test.size()));
         }
       }
@@ -477,9 +502,10 @@ absl::Status Run(const EvalMotionArgs& args) {
       const Embeddings text_motions = ToEmbeddings(z.slice(0, 0, n_text));
       SMD_ASSIGN_OR_RETURN(d.fid, FrechetDistance(text_motions, real_test));
       SMD_RETURN_IF_ERROR(TextMetrics(text_motions, ToEmbeddings(evaluator.EmbedTexts(texts)), args.seed + r, &d));
+      d.text_accuracy = Recognition(evaluator, z.slice(0, 0, n_text), text_actions, nullptr);
       if (n_action >= 2) {
         const torch::Tensor za = z.slice(0, n_text, n_text + n_action);
-        d.accuracy = Recognition(evaluator, za, with_action, &pooled);
+        d.accuracy = Recognition(evaluator, za, ActionsOf(with_action), &pooled);
         SMD_ASSIGN_OR_RETURN(d.action_fid, FrechetDistance(ToEmbeddings(za), real_action));
       }
       if (mm_texts > 0) {
@@ -523,7 +549,9 @@ void AddEvalMotionCommand(CLI::App& eval, int* exit_code) {
   cmd->add_option("--mm-generations", args->mm_generations, "motions per MultiModality text")->capture_default_str();
   cmd->add_option("--batch", args->batch, "motions generated together")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed")->capture_default_str();
-  cmd->add_option("--prompts", args->prompts, "score these prompts (one per line) instead of the test captions");
+  cmd->add_option("--prompts", args->prompts,
+                  "score these prompts instead of the test captions: one per line, TEXT or ACTION<TAB>TEXT (the "
+                  "action the classifier should see: the \"text acc.\" column)");
   cmd->add_option("--json", args->json, "also write the report as JSON");
   cmd->add_option("--html", args->html, "also write an HTML report with plots");
   AddCaptureOptions(cmd, &args->capture);

@@ -168,13 +168,14 @@ std::string FormatMotionEvalTable(const MotionEvalReport& r) {
       "against %d train clips; texts: %s; %d draws, ± is the 95 %% interval\n\n",
       r.model, r.evaluator, r.frames, r.frames / 20.0, r.test_clips, CaptureNote(r), r.train_clips, r.text_source,
       r.repeats);
-  absl::StrAppendFormat(&out, "%-26s %13s %12s %12s %12s %12s %12s %12s %12s %13s\n", "", "FID", "R-prec top-1",
-                        "top-2", "top-3", "MM-Dist", "Diversity", "MModality", "action acc.", "action FID");
+  absl::StrAppendFormat(&out, "%-26s %13s %12s %12s %12s %12s %12s %12s %12s %13s %12s\n", "", "FID", "R-prec top-1",
+                        "top-2", "top-3", "MM-Dist", "Diversity", "MModality", "action acc.", "action FID",
+                        "text acc.");
   for (const MotionEvalRow& row : r.rows) {
-    absl::StrAppendFormat(&out, "%-26s %13s %12s %12s %12s %12s %12s %12s %12s %13s\n", row.label, Cell(row.fid, 3),
+    absl::StrAppendFormat(&out, "%-26s %13s %12s %12s %12s %12s %12s %12s %12s %13s %12s\n", row.label, Cell(row.fid, 3),
                           Cell(row.top1, 3), Cell(row.top2, 3), Cell(row.top3, 3), Cell(row.mm_dist, 3),
                           Cell(row.diversity, 3), row.has_multimodality ? Cell(row.multimodality, 3) : "-",
-                          Cell(row.accuracy, 3), Cell(row.action_fid, 3));
+                          Cell(row.accuracy, 3), Cell(row.action_fid, 3), Cell(row.text_accuracy, 3));
   }
   absl::StrAppendFormat(&out, "\nphysical (mm, mean over motions), joint dynamics (22 joints, 20 fps), shape (mm):\n");
   absl::StrAppendFormat(&out, "%-26s %8s %8s %8s %10s %10s %11s %11s %11s %8s %8s\n", "", "penetr.", "floating",
@@ -225,6 +226,7 @@ nlohmann::json MotionEvalJson(const MotionEvalReport& r) {
                         {"diversity", IntervalJson(row.diversity)},
                         {"action_accuracy", IntervalJson(row.accuracy)},
                         {"action_fid", IntervalJson(row.action_fid)},
+                        {"text_action_accuracy", IntervalJson(row.text_accuracy)},
                         {"penetration_mm", row.penetration_mm},
                         {"floating_mm", row.floating_mm},
                         {"skating_mm", row.skating_mm},
@@ -262,15 +264,15 @@ std::string MotionEvalHtml(const MotionEvalReport& r) {
                         Escape(r.text_source), r.repeats);
   html += "<h2>Learnt metrics</h2><table id=\"metrics\"><tr><th></th><th>FID</th><th>top-1</th><th>top-2</th>"
           "<th>top-3</th><th>MM-Dist</th><th>Diversity</th><th>MultiModality</th><th>action acc.</th>"
-          "<th>action FID</th></tr>\n";
+          "<th>action FID</th><th>text acc.</th></tr>\n";
   for (const MotionEvalRow& row : r.rows) {
     absl::StrAppendFormat(&html,
                           "<tr%s><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td>"
-                          "<td>%s</td><td>%s</td><td>%s</td></tr>\n",
+                          "<td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>\n",
                           row.real ? " class=\"real\"" : "", Escape(row.label), Cell(row.fid, 3), Cell(row.top1, 3),
                           Cell(row.top2, 3), Cell(row.top3, 3), Cell(row.mm_dist, 3), Cell(row.diversity, 3),
                           row.has_multimodality ? Cell(row.multimodality, 3) : "-", Cell(row.accuracy, 3),
-                          Cell(row.action_fid, 3));
+                          Cell(row.action_fid, 3), Cell(row.text_accuracy, 3));
   }
   html += "</table>\n<h2>Physical metrics, joint dynamics, shape</h2><table id=\"physical\"><tr><th></th>"
           "<th>penetration mm</th><th>floating mm</th><th>skating mm</th><th>speed p99 m/s</th><th>speed max</th>"

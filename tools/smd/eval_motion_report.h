@@ -24,6 +24,10 @@ struct MotionEvalRow {
   double guidance_dynamic = 0, guidance_shape = 0;
   // Over repeated draws (95 % intervals):
   Interval fid, top1, top2, top3, mm_dist, diversity, multimodality, accuracy, action_fid;
+  // The action classifier on the motions generated from text, against the action the text
+  // describes (its clip's, or the prompt's with --prompts ACTION<TAB>TEXT); NaN if no text
+  // names an action the evaluator knows.
+  Interval text_accuracy;
   bool has_multimodality = false;  // Real has none: one motion per text
   // Pooled over every motion of every draw:
   double penetration_mm = 0, floating_mm = 0, skating_mm = 0;

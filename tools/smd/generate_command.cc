@@ -17,6 +17,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "core/export/motion_export.h"
 #include "core/geometry/mesh_io.h"
 #include "core/model/model_bundle.h"
@@ -70,9 +71,21 @@ absl::Status RunGenerate(const GenerateArgs& args) {
   SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, generator.ShapeEmbedding(mesh.vertices));
   torch::Tensor z_d;
   if (!args.text.empty()) {
-    if (int unknown = bundle.vocabulary.CountUnknown(args.text); unknown > 0) {
-      spdlog::warn("{} word(s) of the text are not in the model's vocabulary and carry no meaning",
-                   unknown);
+    // As the server's request check says it: mapped words, words that carry no meaning,
+    // and a refusal when no word means anything to the model.
+    if (bundle.prompt_mapper != nullptr) {
+      const MappedPrompt mapped = bundle.prompt_mapper->Map(args.text);
+      if (mapped.known_words == 0) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "--text: no word is known to the model or maps onto one through WordNet (it knows the ",
+            bundle.vocabulary.words().size(), " words of its training captions)"));
+      }
+      if (!mapped.mapped.empty()) {
+        spdlog::warn("text: words mapped through WordNet: {}", PromptMapper::DescribeMappings(mapped.mapped));
+      }
+      if (!mapped.unmapped.empty()) {
+        spdlog::warn("text: words unknown to the model carry no meaning: {}", absl::StrJoin(mapped.unmapped, ", "));
+      }
     }
     SMD_ASSIGN_OR_RETURN(z_d, generator.TextEmbedding(args.text));
   } else {
