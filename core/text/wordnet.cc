@@ -12,6 +12,7 @@
 #include <set>
 #include <tuple>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 
@@ -147,6 +148,7 @@ struct Node {
   int word;
   const char* relation;
   bool lexical = false;  // reached by a lexical link: `word` is the one word reached
+  std::string form;      // at hop 0: the word's dictionary form, whose index becomes `word`
 };
 
 }  // namespace
@@ -190,8 +192,7 @@ absl::StatusOr<const WordNet*> WordNet::Open(const std::string& dir) {
 }
 
 std::vector<std::string> WordNet::BaseForms(absl::string_view word) const {
-  std::string w(word);
-  for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string w = absl::AsciiStrToLower(word);
   std::lock_guard<std::mutex> hold(WordNetLock());
   std::vector<std::string> forms;
   for (WordNetPos pos : kAllPos) {
@@ -205,15 +206,13 @@ std::vector<std::string> WordNet::BaseForms(absl::string_view word) const {
 }
 
 std::vector<std::string> WordNet::BaseForms(absl::string_view word, WordNetPos pos) const {
-  std::string w(word);
-  for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string w = absl::AsciiStrToLower(word);
   std::lock_guard<std::mutex> hold(WordNetLock());
   return FormsIn(w, pos);
 }
 
 std::vector<RelatedWord> WordNet::Neighbourhood(absl::string_view word, int max_hops) const {
-  std::string w(word);
-  for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string w = absl::AsciiStrToLower(word);
   std::lock_guard<std::mutex> hold(WordNetLock());
 
   const std::vector<std::pair<int, WordNetPos>> by_use = PartsOfSpeechByUse(w);
@@ -233,18 +232,8 @@ std::vector<RelatedWord> WordNet::Neighbourhood(absl::string_view word, int max_
       IndexHandle index = LookUp(form, pos);
       if (index == nullptr) continue;
       for (int sense = 0; sense < index->off_cnt; ++sense) {
-        if (!CommonSense(index.get(), sense)) continue;
-        level.push_back({pos, pos, static_cast<long>(index->offset[sense]), -1, "synonym"});
-        // Remember which word of the synset the form is, for its lexical links.
-        SynsetHandle s(read_synset(static_cast<int>(pos), level.back().offset, nullptr));
-        if (s == nullptr) {
-          level.pop_back();
-          continue;
-        }
-        for (int i = 0; i < s->wcount; ++i) {
-          if (HeadWord(s->words[i], pos) == form && std::string(s->words[i]).find('_') == std::string::npos) {
-            level.back().word = i;
-          }
+        if (CommonSense(index.get(), sense)) {
+          level.push_back({pos, pos, static_cast<long>(index->offset[sense]), -1, "synonym", false, form});
         }
       }
     }
@@ -257,10 +246,17 @@ std::vector<RelatedWord> WordNet::Neighbourhood(absl::string_view word, int max_
       if (!visited.insert({static_cast<int>(node.from), static_cast<int>(node.pos), node.offset}).second) continue;
       SynsetHandle s(read_synset(static_cast<int>(node.pos), node.offset, nullptr));
       if (s == nullptr) continue;
+      // At hop 0, which word of the synset the form is, for its lexical links.
+      int word = node.word;
+      for (int i = 0; i < s->wcount && !node.form.empty(); ++i) {
+        if (std::string(s->words[i]).find('_') == std::string::npos && HeadWord(s->words[i], node.pos) == node.form) {
+          word = i;
+        }
+      }
       // A lexical link reaches one word, not its synonyms ("floor" is derived from the verb
       // floor, not from its synonym "ball over").
       for (int i = 0; i < s->wcount; ++i) {
-        if (!node.lexical || i == node.word) add(HeadWord(s->words[i], node.pos), node.from, node.pos, hops, node.relation);
+        if (!node.lexical || i == word) add(HeadWord(s->words[i], node.pos), node.from, node.pos, hops, node.relation);
       }
       if (hops == max_hops) continue;
       for (int p = 0; p < s->ptrcount; ++p) {
@@ -268,7 +264,7 @@ std::vector<RelatedWord> WordNet::Neighbourhood(absl::string_view word, int max_
         if (relation == nullptr) continue;
         const bool lexical = s->pfrm[p] != 0;
         // A lexical link leaves from one word: follow it from the word reached.
-        if (lexical && node.word >= 0 && s->pfrm[p] - 1 != node.word) continue;
+        if (lexical && word >= 0 && s->pfrm[p] - 1 != word) continue;
         const int ppos = s->ppos[p];
         if (ppos < 1 || ppos > 4) continue;
         next.push_back({node.from, static_cast<WordNetPos>(ppos), s->ptroff[p], lexical ? s->pto[p] - 1 : -1, relation,
@@ -281,8 +277,7 @@ std::vector<RelatedWord> WordNet::Neighbourhood(absl::string_view word, int max_
 }
 
 std::vector<std::string> WordNet::Alternatives(absl::string_view lemma, int senses) const {
-  std::string w(lemma);
-  for (char& c : w) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string w = absl::AsciiStrToLower(lemma);
   std::lock_guard<std::mutex> hold(WordNetLock());
   const std::vector<std::pair<int, WordNetPos>> by_use = PartsOfSpeechByUse(w);
   std::vector<std::string> out;
