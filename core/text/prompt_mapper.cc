@@ -88,17 +88,15 @@ MappedPrompt PromptMapper::Map(absl::string_view text) const {
       words.push_back(seen->known);
       continue;
     }
-    std::optional<WordMapping> mapping;
-    if (std::find(out.unmapped.begin(), out.unmapped.end(), token) == out.unmapped.end()) mapping = Find(token);
+    const bool failed_before = std::find(out.unmapped.begin(), out.unmapped.end(), token) != out.unmapped.end();
+    std::optional<WordMapping> mapping = failed_before ? std::nullopt : Find(token);
     if (mapping.has_value()) {
       ++out.known_words;
       words.push_back(mapping->known);
       out.mapped.push_back(*std::move(mapping));
     } else {
       // A grammar word the captions lack ("is", "he") means nothing to lose.
-      if (!IsFunctionWord(token) && std::find(out.unmapped.begin(), out.unmapped.end(), token) == out.unmapped.end()) {
-        out.unmapped.push_back(token);
-      }
+      if (!failed_before && !IsFunctionWord(token)) out.unmapped.push_back(token);
       words.push_back(std::move(token));
     }
   }
