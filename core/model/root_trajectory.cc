@@ -51,8 +51,11 @@ torch::Tensor FaceForward(const torch::Tensor& rows) {
 }
 
 torch::Tensor FromRootVelocity(const torch::Tensor& rows) {
+  return FromRootVelocityAlong(rows, HeadingAngle(rows.select(-2, rows.size(-2) - 2)));
+}
+
+torch::Tensor FromRootVelocityAlong(const torch::Tensor& rows, const torch::Tensor& theta) {
   const int64_t root = rows.size(-2) - 2;
-  torch::Tensor theta = HeadingAngle(rows.select(-2, root));
   torch::Tensor v = rows.select(-2, root + 1);
   torch::Tensor world = RotateAboutY(v, theta).cumsum(-2);  // [..., F, 3]; y is overwritten
   torch::Tensor p = torch::stack({world.select(-1, 0), v.select(-1, 1), world.select(-1, 2)}, -1);

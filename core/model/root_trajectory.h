@@ -30,6 +30,15 @@ torch::Tensor ToRootVelocity(const torch::Tensor& rows);
 // Inverse of ToRootVelocity: integrates the velocity row back to positions.
 torch::Tensor FromRootVelocity(const torch::Tensor& rows);
 
+// The same integration along given headings `theta` [..., F] instead of the rows' own.
+// The losses integrate a prediction along the data's headings: along its own, a heading
+// the model cannot yet know (a turn, at high noise) shrinks the best guess of every world
+// position towards the start, so the cheapest prediction is a root that hardly moves
+// (walks at half the data's pace, the bundle of 15 Dec 2026). Along the data's headings
+// the positions are linear in the predicted velocities, whose best guess is then the
+// data's own; the heading is still learnt, from the rotation rows.
+torch::Tensor FromRootVelocityAlong(const torch::Tensor& rows, const torch::Tensor& theta);
+
 // The heading θ [...] of axis-angle rotations [..., 3]: atan2 of the rotated +Z axis's x and z.
 torch::Tensor HeadingAngle(const torch::Tensor& axis_angle);
 

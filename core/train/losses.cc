@@ -56,8 +56,9 @@ LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target
   l.coefficient = MaskedFrameMean(
       (err_n.slice(2, 0, k).square() * coefficient_weights).mean({2, 3}), mask);
 
-  torch::Tensor pred = FromRootVelocity(normalizer.Denormalize(pred_n));
   torch::Tensor target = FromRootVelocity(normalizer.Denormalize(target_n));
+  torch::Tensor data_heading = HeadingAngle(target.select(2, k)).detach();
+  torch::Tensor pred = FromRootVelocityAlong(normalizer.Denormalize(pred_n), data_heading);
   l.mesh = CanonicalMeshLoss(pred.slice(2, 0, k), target.slice(2, 0, k), mask, num_vertices);
   torch::Tensor root_err = pred.slice(2, k) - target.slice(2, k);  // [B, F, 2, 3]
   l.position = MaskedFrameMean(root_err.square().mean({2, 3}), mask);
@@ -68,15 +69,18 @@ LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target
   l.residual = MaskedFrameMean(dp.square().mean(2), pair_mask);
 
   l.foot = torch::zeros({}, err_n.options());
+  l.ground = torch::zeros({}, err_n.options());
   if (foot_basis.defined() && foot_basis.size(0) > 0) {
     torch::Tensor w = SoleWorldPositions(pred, foot_basis, k), v = SoleWorldPositions(target, foot_basis, k);
     torch::Tensor dw = FrameSteps(w) - FrameSteps(v);
     l.foot = MaskedFrameMean(dw.square().mean({2, 3}), pair_mask);
+    torch::Tensor lowest = w.select(3, 1).amin(2) - v.select(3, 1).amin(2);  // [B, F]
+    l.ground = MaskedFrameMean(lowest.square(), mask);
   }
 
   l.total = weights.diffusion * l.diffusion + weights.coefficient * l.coefficient +
             weights.mesh * l.mesh + weights.position * l.position +
-            weights.residual * l.residual + weights.foot * l.foot;
+            weights.residual * l.residual + weights.foot * l.foot + weights.ground * l.ground;
   return l;
 }
 

@@ -6,7 +6,9 @@
 //
 // The rows are in the denoiser's representation (core/model/root_trajectory.h: the root
 // translation row holds heading-frame velocities); L_pos and L_res integrate it back and
-// compare world positions, as the paper defines them.
+// compare world positions, as the paper defines them. They integrate the predicted
+// velocities along the data's headings (FromRootVelocityAlong says why), so a heading
+// error costs in the rotation rows only, never in a shorter path.
 //
 //   L_diff  (Eq. 8)   mean (x0_n - x0hat_n)^2 over all rows, normalised units, each root
 //                     row weighted `root_rows` times a coefficient row (1 in the paper)
@@ -23,8 +25,13 @@
 //                     world position of the feet's sole vertices: the feet move as the
 //                     data's do, so a planted foot stays planted. L_res does this for the
 //                     root only; without it a foot can slide while the root is right
+//   L_ground (not in the paper) mean over valid frames of (min_v What_v.y - min_v W_v.y)^2
+//                     over the sole vertices: the lowest sole is as high as the data's,
+//                     which is on the ground whenever a foot is down. L_foot is blind to
+//                     a constant height error, and the bundle of 15 Dec 2026 sank its feet
+//                     20 mm into the ground (0 in the data)
 //   L       (Eq. 20)  lambda_d L_diff + lambda_c L_coef + lambda_m L_mesh + lambda_p L_pos
-//                     + lambda_r L_res + lambda_f L_foot
+//                     + lambda_r L_res + lambda_f L_foot + lambda_g L_ground
 #ifndef SMD_CORE_TRAIN_LOSSES_H_
 #define SMD_CORE_TRAIN_LOSSES_H_
 
@@ -42,17 +49,18 @@ struct LossWeights {  // Table 1
   // Weight of each of the two root rows in L_diff relative to one coefficient row. Not in
   // the paper: with k = 256 coefficient rows the trajectory would be under 1 % of L_diff.
   float root_rows = 1;
-  float foot = 0;  // L_foot; 0 in Table 1
+  float foot = 0;    // L_foot; 0 in Table 1
+  float ground = 0;  // L_ground; 0 in Table 1
 };
 
 struct LossTerms {
-  torch::Tensor diffusion, coefficient, mesh, position, residual, foot, total;  // scalars
+  torch::Tensor diffusion, coefficient, mesh, position, residual, foot, ground, total;  // scalars
 };
 
 // pred_n, target_n: [B, F, k + 2, 3] normalised model rows; mask [B, F] bool; coefficient_weights
 // [k, 3] (CoefficientWeights); num_vertices: N of the body the basis belongs to;
 // foot_basis: [n, k] the basis rows of the sole vertices (FootBasis), or undefined, which
-// makes L_foot 0.
+// makes L_foot and L_ground 0.
 LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target_n,
                         const torch::Tensor& mask, const Normalizer& normalizer,
                         const torch::Tensor& coefficient_weights, int num_vertices,

@@ -10,7 +10,7 @@ namespace {
 void BindWeights(JsonFields& f, LossWeights* w) {
   f.Float("diffusion", &w->diffusion).Float("coefficient", &w->coefficient);
   f.Float("mesh", &w->mesh).Float("position", &w->position).Float("residual", &w->residual);
-  f.Float("root_rows", &w->root_rows).Float("foot", &w->foot);
+  f.Float("root_rows", &w->root_rows).Float("foot", &w->foot).Float("ground", &w->ground);
 }
 
 void BindTrain(JsonFields& f, TrainConfig* c) {

@@ -143,7 +143,7 @@ nlohmann::json LossJson(const LossTerms& l) {
   return {{"loss", l.total.item<double>()},       {"diffusion", l.diffusion.item<double>()},
           {"coefficient", l.coefficient.item<double>()}, {"mesh", l.mesh.item<double>()},
           {"position", l.position.item<double>()}, {"residual", l.residual.item<double>()},
-          {"foot", l.foot.item<double>()}};
+          {"foot", l.foot.item<double>()}, {"ground", l.ground.item<double>()}};
 }
 
 double Validate(RunData& run, Networks& nets) {
@@ -293,7 +293,7 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
   run.normalizer = run.normalizer.WithRow(c.model.k + 1, velocity_mean, velocity_std).To(device);
   run.coefficient_weights = CoefficientWeights(run.normalizer);
   run.num_vertices = body.num_vertices();
-  if (c.weights.foot > 0) {
+  if (c.weights.foot > 0 || c.weights.ground > 0) {
     const BundleBody feet = BundleBody::FromBodyModel(body);
     std::vector<int> soles = feet.left_foot;
     soles.insert(soles.end(), feet.right_foot.begin(), feet.right_foot.end());
@@ -396,10 +396,11 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
         j["mean_loss"] = interval_loss / interval_count;
         j["it_per_s"] = interval_count / std::max(seconds, 1e-9);
         log.Write(j.dump());
-        bar.SetDetail(absl::StrFormat("loss %.4f (diff %.4f mesh %.2e pos %.2e res %.2e foot %.2e)",
-                                      interval_loss / interval_count, l.diffusion.item<double>(),
-                                      l.mesh.item<double>(), l.position.item<double>(),
-                                      l.residual.item<double>(), l.foot.item<double>()));
+        bar.SetDetail(absl::StrFormat(
+            "loss %.4f (diff %.4f mesh %.2e pos %.2e res %.2e foot %.2e ground %.2e)",
+            interval_loss / interval_count, l.diffusion.item<double>(), l.mesh.item<double>(),
+            l.position.item<double>(), l.residual.item<double>(), l.foot.item<double>(),
+            l.ground.item<double>()));
         report.final_loss = interval_loss / interval_count;
         interval_loss = 0;
         interval_count = 0;

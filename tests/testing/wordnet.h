@@ -19,6 +19,6 @@
     if (::smd::testing::InCi()) FAIL() << var##_or.status();                          \
     GTEST_SKIP() << "WordNet is not installed (skipping): " << var##_or.status();     \
   }                                                                                   \
-  const ::smd::WordNet* var = *var##_or
+  [[maybe_unused]] const ::smd::WordNet* var = *var##_or
 
 #endif  // SMD_TESTS_TESTING_WORDNET_H_

@@ -157,6 +157,7 @@ TEST(Losses, ZeroForAPerfectPredictionAndBlindToPadding) {
   mask[0].slice(0, 4).fill_(false);
   LossWeights w;
   w.foot = 1;
+  w.ground = 1;
   const torch::Tensor feet = torch::randn({3, k});
   LossTerms same = ComputeLosses(target, target, mask, n, CoefficientWeights(n), 100, w, feet);
   EXPECT_EQ(same.total.item<float>(), 0.0f);
@@ -168,7 +169,7 @@ TEST(Losses, ZeroForAPerfectPredictionAndBlindToPadding) {
   EXPECT_GT(a.total.item<float>(), 0);
   EXPECT_FLOAT_EQ(a.total.item<float>(), b.total.item<float>());
   for (const torch::Tensor& term :
-       {a.diffusion, a.coefficient, a.mesh, a.position, a.residual, a.foot}) {
+       {a.diffusion, a.coefficient, a.mesh, a.position, a.residual, a.foot, a.ground}) {
     EXPECT_GT(term.item<float>(), 0);
   }
 }
@@ -197,6 +198,50 @@ TEST(Losses, FootLossSeesSlidingSolesNotAConstantOffset) {
   EXPECT_EQ(s.position.item<float>(), 0);
   EXPECT_EQ(s.residual.item<float>(), 0);
   EXPECT_NEAR(s.foot.item<float>(), 0.05f * 0.05f / 2, 1e-6);  // one of two soles, each axis
+}
+
+// A body that sinks keeps its soles moving as the data's (L_foot 0) but its lowest sole
+// below the data's: L_ground is the squared depth.
+TEST(Losses, GroundLossSeesSinkingFeet) {
+  const int k = 4;
+  Normalizer n = *Normalizer::FromTensors(torch::zeros({k + 2, 3}), torch::ones({k + 2, 3}));
+  torch::manual_seed(3);
+  torch::Tensor target = torch::zeros({1, 6, k + 2, 3});
+  target.slice(2, 0, k).copy_(torch::randn({k, 3}).expand({1, 6, k, 3}));
+  target.select(2, k + 1).select(2, 1).fill_(0.9);  // pelvis height
+  torch::Tensor mask = torch::ones({1, 6}, torch::kBool);
+  LossWeights w;
+  w.ground = 1;
+  const torch::Tensor feet = torch::eye(k).slice(0, 0, 2);
+  torch::Tensor sunk = target.clone();
+  sunk.select(2, k + 1).select(2, 1).sub_(0.02);
+  LossTerms l = ComputeLosses(sunk, target, mask, n, CoefficientWeights(n), 100, w, feet);
+  EXPECT_NEAR(l.foot.item<float>(), 0, 1e-10);
+  EXPECT_NEAR(l.ground.item<float>(), 0.02f * 0.02f, 1e-7);
+}
+
+// The world-position losses integrate the predicted velocities along the data's headings.
+// Along the prediction's own, a heading the model gets wrong by +-0.6 rad makes 0.8 of the
+// data's speed cheaper in L_res than the speed itself (the best guess is cos 0.6 = 0.83 of
+// it), which is how the bundle of 15 Dec 2026 learnt to walk at half the data's pace.
+TEST(Losses, AHeadingErrorDoesNotMakeASlowerPathCheaper) {
+  const int k = 4, frames = 8;
+  Normalizer n = *Normalizer::FromTensors(torch::zeros({k + 2, 3}), torch::ones({k + 2, 3}));
+  torch::Tensor target = torch::zeros({1, frames, k + 2, 3});
+  target.select(2, k).select(2, 1).copy_(0.1 * torch::arange(frames, torch::kFloat32));  // turning
+  target.select(2, k + 1).select(2, 1).fill_(0.9);
+  target.select(2, k + 1).select(2, 2).fill_(0.07);  // forward, in the heading frame
+  torch::Tensor mask = torch::ones({1, frames}, torch::kBool);
+  LossWeights w;
+  auto residual = [&](double speed, double heading_error) {
+    torch::Tensor pred = target.clone();
+    pred.select(2, k).select(2, 1).add_(heading_error);
+    pred.select(2, k + 1).select(2, 2).mul_(speed);
+    return ComputeLosses(pred, target, mask, n, CoefficientWeights(n), 100, w).residual.item<double>();
+  };
+  EXPECT_EQ(residual(1.0, 0.6), 0.0);
+  EXPECT_LT(residual(1.0, 0.6) + residual(1.0, -0.6), residual(0.8, 0.6) + residual(0.8, -0.6));
+  EXPECT_GT(residual(0.8, 0.0), 0.0);
 }
 
 // Training crops start facing +Z whatever way their clip faced there (the sine clips turn
