@@ -91,9 +91,9 @@ TEST(SmdEvalMotion, ScoresAUsersPromptsAndNamesABadPromptsFile) {
     std::ofstream(dir + "/actions.tsv") << "walk\ta woman saunters forward\nrun\the bolts\nwave\ta man waves\n";
     std::ofstream(dir + "/bad-action.tsv") << "walk\ta woman saunters\nmoonwalk\the glides backwards\n";
   }
-  auto run = [&](const std::string& prompts, const std::string& out) {
+  auto run = [&](const std::string& prompts, const std::string& out, const std::string& more = "") {
     const std::string command = absl::StrCat(
-        SMD_BINARY, " eval motion --model ", source, "/models/smd-default.smdmodel --evaluator ", source,
+        SMD_BINARY, " eval motion --model ", source, "/models/smd-default.smdmodel", more, " --evaluator ", source,
         "/models/smd-evaluator.smdeval --motions 32 --repeats 1 --mm-texts 1 --mm-generations 2 --sampler ddim-2",
         " --no-progress --prompts ", prompts, " --json ", dir, "/", out, ".json > ", dir, "/", out, ".log 2>&1");
     return std::system(command.c_str());
@@ -116,7 +116,10 @@ TEST(SmdEvalMotion, ScoresAUsersPromptsAndNamesABadPromptsFile) {
   EXPECT_TRUE(generated["text_action_accuracy"].is_null());
 
   // ACTION<TAB>PROMPT: the classifier scores the motions against the prompts' actions.
-  const int scored = run(dir + "/actions.tsv", "actions");
+  // Two models in one run (here the bundle and a copy of it under another name) are scored
+  // on the same bodies, texts and seeds: the copy's row is the bundle's, to the digit.
+  std::filesystem::copy_file(source + "/models/smd-default.smdmodel", dir + "/copy.smdmodel");
+  const int scored = run(dir + "/actions.tsv", "actions", " --model " + dir + "/copy.smdmodel");
   ASSERT_TRUE(WIFEXITED(scored) && WEXITSTATUS(scored) == 0) << ReadAll(dir + "/actions.log");
   const nlohmann::json a = nlohmann::json::parse(ReadAll(dir + "/actions.json"));
   const double accuracy = a["rows"][1]["text_action_accuracy"]["mean"].get<double>();
@@ -124,6 +127,11 @@ TEST(SmdEvalMotion, ScoresAUsersPromptsAndNamesABadPromptsFile) {
   EXPECT_LE(accuracy, 1);
   EXPECT_DOUBLE_EQ(a["rows"][0]["text_action_accuracy"]["mean"].get<double>(), 1.0);  // Real: its own clips
   EXPECT_NE(ReadAll(dir + "/actions.log").find("text acc."), std::string::npos);
+  ASSERT_EQ(a["rows"].size(), 3u);
+  EXPECT_EQ(a["rows"][1]["label"].get<std::string>().rfind("smd-default ddim-2", 0), 0u) << a["rows"][1]["label"];
+  EXPECT_EQ(a["rows"][2]["label"].get<std::string>().rfind("copy ddim-2", 0), 0u) << a["rows"][2]["label"];
+  EXPECT_EQ(a["rows"][2]["fid"]["mean"].get<double>(), a["rows"][1]["fid"]["mean"].get<double>());
+  EXPECT_EQ(a["rows"][2]["text_action_accuracy"]["mean"].get<double>(), accuracy);
 
   const int unknown = run(dir + "/bad-action.tsv", "bad-action");
   const std::string refusal = ReadAll(dir + "/bad-action.log");

@@ -4,6 +4,7 @@
 // consistency and ground speed, with the same numbers for real motion as the ceiling.
 //
 //   smd eval motion --model models/smd-default.smdmodel
+//   smd eval motion --model old.smdmodel --model new.smdmodel   # both in one table
 //   smd eval motion --sampler ddim-20 --sampler ddim-50 --grid-dynamic 1,2.5 --grid-shape 0,1 --html out/eval.html
 //
 // What it generates: for every test clip of the procedural library (subjects the evaluator
@@ -14,12 +15,16 @@
 // motions are --frames long, real clips cut to the same length. Each draw uses new seeds and
 // the next caption of each clip; the metrics' 95 % intervals are over the draws.
 //
+// With several --model, every model is scored on the same clips, bodies, texts and seeds,
+// its rows labelled with its file's name; Real (and the shape of the first) is computed once.
+//
 // Real is the test split scored as if it were generated: FID against the train split, its
 // captions for R-precision, the classifier on its clips. Seeds are fixed: the same flags
 // give the same numbers.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -59,7 +64,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct EvalMotionArgs {
-  std::string model = "models/smd-default.smdmodel";
+  std::vector<std::string> models;  // empty: models/smd-default.smdmodel
   std::string evaluator = "models/smd-evaluator.smdeval";
   std::vector<std::string> samplers;  // "ddim-50"; empty: the bundle's default
   std::vector<float> grid_dynamic, grid_shape;
@@ -293,7 +298,10 @@ absl::Status Run(const EvalMotionArgs& args) {
         "--motions must be >= 32 (one R-precision batch), --repeats and --batch >= 1, --mm-generations >= 2");
   }
   SMD_ASSIGN_OR_RETURN(c10::Device device, ParseDevice(args.device));
-  SMD_ASSIGN_OR_RETURN(ModelBundle bundle, LoadModelBundle(args.model, device));
+  const std::vector<std::string> models =
+      args.models.empty() ? std::vector<std::string>{"models/smd-default.smdmodel"} : args.models;
+  // The first model's body, basis and shape encoder set up the clips and the Real row.
+  SMD_ASSIGN_OR_RETURN(ModelBundle bundle, LoadModelBundle(models[0], device));
   SMD_ASSIGN_OR_RETURN(MotionEvaluator evaluator, LoadMotionEvaluator(args.evaluator, device));
   SMD_ASSIGN_OR_RETURN(BodyModel body, BuildProceduralBody());
   if (body.id != bundle.body.body_model_id) {
@@ -301,7 +309,6 @@ absl::Status Run(const EvalMotionArgs& args) {
                                                       bundle.body.body_model_id, "\""));
   }
   SMD_RETURN_IF_ERROR(CheckBundleTopology(bundle, body.TemplateMesh()));
-  SMD_ASSIGN_OR_RETURN(std::vector<Config> configs, Configs(args, bundle));
   std::vector<Prompt> prompts;
   if (!args.prompts.empty()) {
     SMD_ASSIGN_OR_RETURN(prompts, ReadPrompts(args.prompts, evaluator.action_names));
@@ -354,7 +361,7 @@ absl::Status Run(const EvalMotionArgs& args) {
   }
 
   MotionEvalReport report;
-  report.model = args.model;
+  report.model = absl::StrJoin(models, ", ");
   report.evaluator = args.evaluator;
   report.text_source = prompts.empty() ? "the test clips' captions" : args.prompts;
   report.frames = args.frames;
@@ -405,122 +412,138 @@ absl::Status Run(const EvalMotionArgs& args) {
     report.rows.push_back(std::move(row));
   }
 
-  // The generator's inputs for the bodies: each test clip's shape in a T-pose, embedded once.
-  MotionGenerator generator(&bundle);
-  SMD_ASSIGN_OR_RETURN(torch::Tensor shapes, generator.ShapeEmbeddings(targets));
-  std::vector<std::string> action_names;
-  for (const EvalClip* c : with_action) action_names.push_back(c->action);
-  SMD_ASSIGN_OR_RETURN(torch::Tensor action_dynamic,
-                       with_action.empty() ? absl::StatusOr<torch::Tensor>(torch::Tensor())
-                                           : generator.ActionEmbeddings(action_names));
-  const int k = bundle.config.k;
-  const int mm_texts = std::min<int>(args.mm_texts, static_cast<int>(test.size()));
-
-  for (const Config& config : configs) {
-    MotionEvalRow row;
-    row.label = config.Label();
-    row.sampler = SamplerKindName(config.sampler.kind);
-    row.steps = config.sampler.steps;
-    row.guidance_dynamic = config.guidance.dynamic;
-    row.guidance_shape = config.guidance.shape;
-    row.has_multimodality = mm_texts > 0;
-    GenerateOptions options = DefaultGenerateOptions(bundle);
-    options.frames = args.frames;
-    options.sampler = config.sampler;
-    options.guidance = config.guidance;
-    Pooled pooled;
-    ShapeConsistencyMeter meter(&bundle.shape, bundle.basis);
-    std::vector<Draw> draws(static_cast<size_t>(args.repeats));
-    const int64_t per_draw = (prompts.empty() ? static_cast<int64_t>(test.size()) : static_cast<int64_t>(prompts.size())) +
-                             static_cast<int64_t>(with_action.size()) + int64_t{mm_texts} * args.mm_generations;
-    row.motions = static_cast<int>(per_draw);
-    ProgressBar bar({.total = per_draw * args.repeats, .unit = "motions", .label = row.label,
-                     .enabled = !args.no_progress});
-    for (int r = 0; r < args.repeats; ++r) {
-      Draw& d = draws[static_cast<size_t>(r)];
-      const uint64_t base = uint64_t{args.seed} * 1000003u + uint64_t(r) * 100003u;
-      // Texts: each clip's next caption, or the prompts on the test bodies in turn.
-      std::vector<std::string> texts, text_actions;
-      std::vector<int> text_body;
-      if (prompts.empty()) {
-        for (size_t i = 0; i < test.size(); ++i) {
-          texts.push_back(test[i].captions[static_cast<size_t>(r) % test[i].captions.size()]);
-          text_actions.push_back(test[i].action);
-          text_body.push_back(static_cast<int>(i));
-        }
-      } else {
-        for (size_t i = 0; i < prompts.size(); ++i) {
-          texts.push_back(prompts[i].text);
-          text_actions.push_back(prompts[i].action);
-          text_body.push_back(static_cast<int>((i + static_cast<size_t>(r)) % test.size()));
-        }
+  // Every model in turn, on the same clips, bodies, texts and seeds.
+  for (size_t model_index = 0; model_index < models.size(); ++model_index) {
+    ModelBundle other;
+    if (model_index > 0) {
+      SMD_ASSIGN_OR_RETURN(other, LoadModelBundle(models[model_index], device));
+      if (other.body.body_model_id != bundle.body.body_model_id || other.config.k != bundle.config.k ||
+          other.action_names != bundle.action_names) {
+        return absl::FailedPreconditionError(absl::StrCat(models[model_index], ": a model scored beside ", models[0],
+                                                          " must have the same body, k and actions"));
       }
-      SMD_ASSIGN_OR_RETURN(torch::Tensor text_dynamic, generator.TextEmbeddings(texts));
-      std::vector<Request> requests;
-      for (size_t i = 0; i < texts.size(); ++i) {
-        requests.push_back({text_dynamic[static_cast<int64_t>(i)], shapes[text_body[i]], base + i});
-      }
-      for (size_t i = 0; i < with_action.size(); ++i) {
-        const int64_t body_row = with_action[i] - test.data();
-        requests.push_back({action_dynamic[static_cast<int64_t>(i)], shapes[body_row], base + 30000 + i});
-      }
-      for (int t = 0; t < mm_texts; ++t) {
-        for (int g = 0; g < args.mm_generations; ++g) {
-          requests.push_back({text_dynamic[t], shapes[text_body[static_cast<size_t>(t)]],
-                              base + 60000 + static_cast<uint64_t>(t * args.mm_generations + g)});
-        }
-      }
-      const Clock::time_point start = Clock::now();
-      SMD_ASSIGN_OR_RETURN(std::vector<torch::Tensor> x0, GenerateAll(generator, requests, options, args.batch, bar));
-      const Clock::time_point generated = Clock::now();
-      row.generation_seconds += std::chrono::duration<double>(generated - start).count();
-
-      // Features and what every motion adds; the bodies are the requests' targets.
-      std::vector<FeatureRows> features;
-      for (size_t i = 0; i < x0.size(); ++i) {
-        const MeshMotion m = ToMeshMotion(bundle, x0[i]);
-        SMD_ASSIGN_OR_RETURN(FeatureRows f, MeshMotionFeatures(m, evaluator.skeleton, row.label));
-        features.push_back(std::move(f));
-        SMD_ASSIGN_OR_RETURN(PhysicalMetrics p, ComputePhysicalMetrics(m.vertices, m.num_vertices(), model_body.feet));
-        SMD_RETURN_IF_ERROR(pooled.Add(p, m.joints, m.fps));
-        int body_row;
-        if (i < texts.size()) {
-          body_row = text_body[i];
-        } else if (i < texts.size() + with_action.size()) {
-          const EvalClip* c = with_action[i - texts.size()];
-          body_row = static_cast<int>(c - test.data());
-          auto& s = pooled.speed[c->action];
-          s.first += GroundSpeed(m.root_translation, m.fps);
-          ++s.second;
-        } else {
-          body_row = text_body[(i - texts.size() - with_action.size()) / static_cast<size_t>(args.mm_generations)];
-        }
-        meter.Add(x0[i].slice(1, 0, k), centred_targets[static_cast<size_t>(body_row)]);
-      }
-      const torch::Tensor z = evaluator.EmbedFeatureRows(features);
-      const int64_t n_text = static_cast<int64_t>(texts.size()), n_action = static_cast<int64_t>(with_action.size());
-      const Embeddings text_motions = ToEmbeddings(z.slice(0, 0, n_text));
-      SMD_ASSIGN_OR_RETURN(d.fid, FrechetDistance(text_motions, real_test));
-      SMD_RETURN_IF_ERROR(TextMetrics(text_motions, ToEmbeddings(evaluator.EmbedTexts(texts)), args.seed + r, &d));
-      d.text_accuracy = Recognition(evaluator, z.slice(0, 0, n_text), text_actions, nullptr);
-      if (n_action >= 2) {
-        const torch::Tensor za = z.slice(0, n_text, n_text + n_action);
-        d.accuracy = Recognition(evaluator, za, ActionsOf(with_action), &pooled);
-        SMD_ASSIGN_OR_RETURN(d.action_fid, FrechetDistance(ToEmbeddings(za), real_action));
-      }
-      if (mm_texts > 0) {
-        std::vector<Embeddings> per_text;
-        for (int t = 0; t < mm_texts; ++t) {
-          const int64_t from = n_text + n_action + int64_t{t} * args.mm_generations;
-          per_text.push_back(ToEmbeddings(z.slice(0, from, from + args.mm_generations)));
-        }
-        SMD_ASSIGN_OR_RETURN(d.multimodality, MultiModality(per_text, 10, args.seed + r));
-      }
-      row.evaluation_seconds += std::chrono::duration<double>(Clock::now() - generated).count();
     }
-    bar.Finish();
-    FinishRow(draws, pooled, meter, &row);
-    report.rows.push_back(std::move(row));
+    ModelBundle& scored = model_index == 0 ? bundle : other;
+    const std::string prefix =
+        models.size() > 1 ? std::filesystem::path(models[model_index]).stem().string() + " " : "";
+    SMD_ASSIGN_OR_RETURN(std::vector<Config> configs, Configs(args, scored));
+    // The generator's inputs for the bodies: each test clip's shape in a T-pose, embedded once.
+    MotionGenerator generator(&scored);
+    SMD_ASSIGN_OR_RETURN(torch::Tensor shapes, generator.ShapeEmbeddings(targets));
+    std::vector<std::string> action_names;
+    for (const EvalClip* c : with_action) action_names.push_back(c->action);
+    SMD_ASSIGN_OR_RETURN(torch::Tensor action_dynamic,
+                         with_action.empty() ? absl::StatusOr<torch::Tensor>(torch::Tensor())
+                                             : generator.ActionEmbeddings(action_names));
+    const int k = scored.config.k;
+    const int mm_texts = std::min<int>(args.mm_texts, static_cast<int>(test.size()));
+
+    for (const Config& config : configs) {
+      MotionEvalRow row;
+      row.label = prefix + config.Label();
+      row.sampler = SamplerKindName(config.sampler.kind);
+      row.steps = config.sampler.steps;
+      row.guidance_dynamic = config.guidance.dynamic;
+      row.guidance_shape = config.guidance.shape;
+      row.has_multimodality = mm_texts > 0;
+      GenerateOptions options = DefaultGenerateOptions(scored);
+      options.frames = args.frames;
+      options.sampler = config.sampler;
+      options.guidance = config.guidance;
+      Pooled pooled;
+      ShapeConsistencyMeter meter(&scored.shape, scored.basis);
+      std::vector<Draw> draws(static_cast<size_t>(args.repeats));
+      const int64_t per_draw = (prompts.empty() ? static_cast<int64_t>(test.size()) : static_cast<int64_t>(prompts.size())) +
+                               static_cast<int64_t>(with_action.size()) + int64_t{mm_texts} * args.mm_generations;
+      row.motions = static_cast<int>(per_draw);
+      ProgressBar bar({.total = per_draw * args.repeats, .unit = "motions", .label = row.label,
+                       .enabled = !args.no_progress});
+      for (int r = 0; r < args.repeats; ++r) {
+        Draw& d = draws[static_cast<size_t>(r)];
+        const uint64_t base = uint64_t{args.seed} * 1000003u + uint64_t(r) * 100003u;
+        // Texts: each clip's next caption, or the prompts on the test bodies in turn.
+        std::vector<std::string> texts, text_actions;
+        std::vector<int> text_body;
+        if (prompts.empty()) {
+          for (size_t i = 0; i < test.size(); ++i) {
+            texts.push_back(test[i].captions[static_cast<size_t>(r) % test[i].captions.size()]);
+            text_actions.push_back(test[i].action);
+            text_body.push_back(static_cast<int>(i));
+          }
+        } else {
+          for (size_t i = 0; i < prompts.size(); ++i) {
+            texts.push_back(prompts[i].text);
+            text_actions.push_back(prompts[i].action);
+            text_body.push_back(static_cast<int>((i + static_cast<size_t>(r)) % test.size()));
+          }
+        }
+        SMD_ASSIGN_OR_RETURN(torch::Tensor text_dynamic, generator.TextEmbeddings(texts));
+        std::vector<Request> requests;
+        for (size_t i = 0; i < texts.size(); ++i) {
+          requests.push_back({text_dynamic[static_cast<int64_t>(i)], shapes[text_body[i]], base + i});
+        }
+        for (size_t i = 0; i < with_action.size(); ++i) {
+          const int64_t body_row = with_action[i] - test.data();
+          requests.push_back({action_dynamic[static_cast<int64_t>(i)], shapes[body_row], base + 30000 + i});
+        }
+        for (int t = 0; t < mm_texts; ++t) {
+          for (int g = 0; g < args.mm_generations; ++g) {
+            requests.push_back({text_dynamic[t], shapes[text_body[static_cast<size_t>(t)]],
+                                base + 60000 + static_cast<uint64_t>(t * args.mm_generations + g)});
+          }
+        }
+        const Clock::time_point start = Clock::now();
+        SMD_ASSIGN_OR_RETURN(std::vector<torch::Tensor> x0, GenerateAll(generator, requests, options, args.batch, bar));
+        const Clock::time_point generated = Clock::now();
+        row.generation_seconds += std::chrono::duration<double>(generated - start).count();
+
+        // Features and what every motion adds; the bodies are the requests' targets.
+        std::vector<FeatureRows> features;
+        for (size_t i = 0; i < x0.size(); ++i) {
+          const MeshMotion m = ToMeshMotion(scored, x0[i]);
+          SMD_ASSIGN_OR_RETURN(FeatureRows f, MeshMotionFeatures(m, evaluator.skeleton, row.label));
+          features.push_back(std::move(f));
+          SMD_ASSIGN_OR_RETURN(PhysicalMetrics p, ComputePhysicalMetrics(m.vertices, m.num_vertices(), model_body.feet));
+          SMD_RETURN_IF_ERROR(pooled.Add(p, m.joints, m.fps));
+          int body_row;
+          if (i < texts.size()) {
+            body_row = text_body[i];
+          } else if (i < texts.size() + with_action.size()) {
+            const EvalClip* c = with_action[i - texts.size()];
+            body_row = static_cast<int>(c - test.data());
+            auto& s = pooled.speed[c->action];
+            s.first += GroundSpeed(m.root_translation, m.fps);
+            ++s.second;
+          } else {
+            body_row = text_body[(i - texts.size() - with_action.size()) / static_cast<size_t>(args.mm_generations)];
+          }
+          meter.Add(x0[i].slice(1, 0, k), centred_targets[static_cast<size_t>(body_row)]);
+        }
+        const torch::Tensor z = evaluator.EmbedFeatureRows(features);
+        const int64_t n_text = static_cast<int64_t>(texts.size()), n_action = static_cast<int64_t>(with_action.size());
+        const Embeddings text_motions = ToEmbeddings(z.slice(0, 0, n_text));
+        SMD_ASSIGN_OR_RETURN(d.fid, FrechetDistance(text_motions, real_test));
+        SMD_RETURN_IF_ERROR(TextMetrics(text_motions, ToEmbeddings(evaluator.EmbedTexts(texts)), args.seed + r, &d));
+        d.text_accuracy = Recognition(evaluator, z.slice(0, 0, n_text), text_actions, nullptr);
+        if (n_action >= 2) {
+          const torch::Tensor za = z.slice(0, n_text, n_text + n_action);
+          d.accuracy = Recognition(evaluator, za, ActionsOf(with_action), &pooled);
+          SMD_ASSIGN_OR_RETURN(d.action_fid, FrechetDistance(ToEmbeddings(za), real_action));
+        }
+        if (mm_texts > 0) {
+          std::vector<Embeddings> per_text;
+          for (int t = 0; t < mm_texts; ++t) {
+            const int64_t from = n_text + n_action + int64_t{t} * args.mm_generations;
+            per_text.push_back(ToEmbeddings(z.slice(0, from, from + args.mm_generations)));
+          }
+          SMD_ASSIGN_OR_RETURN(d.multimodality, MultiModality(per_text, 10, args.seed + r));
+        }
+        row.evaluation_seconds += std::chrono::duration<double>(Clock::now() - generated).count();
+      }
+      bar.Finish();
+      FinishRow(draws, pooled, meter, &row);
+      report.rows.push_back(std::move(row));
+    }
   }
 
   std::fputs(FormatMotionEvalTable(report).c_str(), stdout);
@@ -535,7 +558,8 @@ void AddEvalMotionCommand(CLI::App& eval, int* exit_code) {
   auto args = std::make_shared<EvalMotionArgs>();
   CLI::App* cmd = eval.add_subcommand(
       "motion", "FID, R-precision, diversity, action accuracy, physical metrics and smoothness, with a Real row");
-  cmd->add_option("--model", args->model, "model bundle")->capture_default_str();
+  cmd->add_option("--model", args->models,
+                  "model bundle (repeatable: scored in one table; default models/smd-default.smdmodel)");
   cmd->add_option("--evaluator", args->evaluator, "motion evaluator (.smdeval)")->capture_default_str();
   cmd->add_option("--sampler", args->samplers, "SAMPLER-STEPS to score, e.g. ddim-50 (repeatable; default the model's)");
   cmd->add_option("--grid-dynamic", args->grid_dynamic, "s_d values of a guidance grid at the first sampler")

@@ -163,40 +163,43 @@ std::string CaptureNote(const MotionEvalReport& r) {
 }  // namespace
 
 std::string FormatMotionEvalTable(const MotionEvalReport& r) {
+  int w = 26;  // the label column: wider when the labels name their models
+  for (const MotionEvalRow& row : r.rows) w = std::max(w, static_cast<int>(row.label.size()));
   std::string out = absl::StrFormat(
       "model: %s\nevaluator: %s\nmotions: %d frames (%.1f s) each; %d test clips (held-out subjects%s), Real "
       "against %d train clips; texts: %s; %d draws, ± is the 95 %% interval\n\n",
       r.model, r.evaluator, r.frames, r.frames / 20.0, r.test_clips, CaptureNote(r), r.train_clips, r.text_source,
       r.repeats);
-  absl::StrAppendFormat(&out, "%-26s %13s %12s %12s %12s %12s %12s %12s %12s %13s %12s\n", "", "FID", "R-prec top-1",
+  absl::StrAppendFormat(&out, "%-*s %13s %12s %12s %12s %12s %12s %12s %12s %13s %12s\n", w, "", "FID", "R-prec top-1",
                         "top-2", "top-3", "MM-Dist", "Diversity", "MModality", "action acc.", "action FID",
                         "text acc.");
   for (const MotionEvalRow& row : r.rows) {
-    absl::StrAppendFormat(&out, "%-26s %13s %12s %12s %12s %12s %12s %12s %12s %13s %12s\n", row.label, Cell(row.fid, 3),
+    absl::StrAppendFormat(&out, "%-*s %13s %12s %12s %12s %12s %12s %12s %12s %13s %12s\n", w, row.label,
+                          Cell(row.fid, 3),
                           Cell(row.top1, 3), Cell(row.top2, 3), Cell(row.top3, 3), Cell(row.mm_dist, 3),
                           Cell(row.diversity, 3), row.has_multimodality ? Cell(row.multimodality, 3) : "-",
                           Cell(row.accuracy, 3), Cell(row.action_fid, 3), Cell(row.text_accuracy, 3));
   }
   absl::StrAppendFormat(&out, "\nphysical (mm, mean over motions), joint dynamics (22 joints, 20 fps), shape (mm):\n");
-  absl::StrAppendFormat(&out, "%-26s %8s %8s %8s %10s %10s %11s %11s %11s %8s %8s\n", "", "penetr.", "floating",
+  absl::StrAppendFormat(&out, "%-*s %8s %8s %8s %10s %10s %11s %11s %11s %8s %8s\n", w, "", "penetr.", "floating",
                         "skating", "speed p99", "speed max", "accel. p99", "accel. max", "jerk p99", "shape in",
                         "target");
   for (const MotionEvalRow& row : r.rows) {
     const JointDynamicsSummary& d = row.dynamics;
-    absl::StrAppendFormat(&out, "%-26s %8.1f %8.1f %8.2f %10.2f %10.2f %11.1f %11.1f %11.0f %8.2f %8.2f\n", row.label,
+    absl::StrAppendFormat(&out, "%-*s %8.1f %8.1f %8.2f %10.2f %10.2f %11.1f %11.1f %11.0f %8.2f %8.2f\n", w, row.label,
                           row.penetration_mm, row.floating_mm, row.skating_mm, d.speed.p99, d.speed.max,
                           d.acceleration.p99, d.acceleration.max, d.jerk.p99, row.shape_within_mm,
                           row.shape_target_mm);
   }
   absl::StrAppendFormat(&out, "\nground speed (m/s) and action recognition per action:\n%-16s", "action");
-  for (const MotionEvalRow& row : r.rows) absl::StrAppendFormat(&out, " %26s", row.label);
+  for (const MotionEvalRow& row : r.rows) absl::StrAppendFormat(&out, " %*s", w, row.label);
   out += "\n";
   for (const std::string& a : Actions(r)) {
     absl::StrAppendFormat(&out, "%-16s", a);
     for (const MotionEvalRow& row : r.rows) {
       auto speed = row.ground_speed.find(a);
       auto acc = row.action_accuracy.find(a);
-      absl::StrAppendFormat(&out, " %26s",
+      absl::StrAppendFormat(&out, " %*s", w,
                             absl::StrFormat("%.2f m/s, %3.0f %%", speed == row.ground_speed.end() ? 0.0 : speed->second,
                                             acc == row.action_accuracy.end() ? 0.0 : 100 * acc->second));
     }
