@@ -29,4 +29,7 @@ fi
 "$smd" train --config models/smd-default.train.json --dataset "$work/data" \
   --shape-model "$work/shape/shape.smdshape" --out "$work/train"
 cp "$work/train/model.smdmodel" models/smd-default.smdmodel
+# The sampling defaults chosen from smd eval motion's guidance grid (docs/EVAL.md).
+"$smd" model defaults --model models/smd-default.smdmodel --sampler ddim --steps 50 \
+  --guidance-dynamic 1.5 --guidance-shape 0.7
 echo "wrote models/smd-default.smdmodel"
