@@ -24,6 +24,7 @@ add_library(smd_fuzz_model OBJECT
   ${SMD_ROOT}/core/model/text_vocabulary.cc
   ${SMD_ROOT}/core/model/torchscript_text_encoder.cc
   ${SMD_ROOT}/core/text/inflection.cc
+  ${SMD_ROOT}/core/text/prompt_check.cc
   ${SMD_ROOT}/core/text/prompt_mapper.cc
   ${SMD_ROOT}/core/text/wordnet.cc
   ${SMD_ROOT}/core/body/body_model.cc

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "core/model/text_vocabulary.h"
+#include "core/text/prompt_check.h"
 
 namespace smd::server {
 namespace {
@@ -86,12 +87,6 @@ size_t InvalidUtf8At(absl::string_view s) {
 }
 
 // Quoted, comma-separated: "foo", "bar".
-std::string QuotedList(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& w : words) absl::StrAppend(&out, out.empty() ? "" : ", ", "\"", w, "\"");
-  return out;
-}
-
 // The text's words checked against what the trained text encoder knows, after WordNet
 // has mapped the unknown ones onto known ones (bundle.prompt_mapper): none known is
 // refused (the motion would ignore the prompt entirely); mapped words and words still
@@ -106,19 +101,12 @@ absl::Status CheckTextWords(const std::string& text, const ModelBundle& bundle, 
   std::vector<std::string> read(words.begin(), words.begin() + std::min<size_t>(words.size(), max_tokens));
   const PromptMapper no_mapping(bundle.vocabulary, nullptr);
   const PromptMapper& mapper = bundle.prompt_mapper != nullptr ? *bundle.prompt_mapper : no_mapping;
-  const MappedPrompt mapped = mapper.Map(absl::StrJoin(read, " "));
-  if (mapped.known_words == 0) {
-    return Invalid("text", absl::StrCat("no word is known to the model or maps onto one through WordNet: ",
-                                        QuotedList(mapped.unmapped), " (it knows the ", bundle.vocabulary.words().size(),
-                                        " words of its training captions; GetModelInfo lists its actions)"));
+  absl::StatusOr<std::vector<std::string>> warnings =
+      PromptWarnings(mapper.Map(absl::StrJoin(read, " ")), bundle.vocabulary.words().size());
+  if (!warnings.ok()) {
+    return Invalid("text", absl::StrCat(warnings.status().message(), "; GetModelInfo lists its actions"));
   }
-  if (!mapped.mapped.empty()) {
-    spec->warnings.push_back(
-        absl::StrCat("text: words mapped through WordNet: ", PromptMapper::DescribeMappings(mapped.mapped)));
-  }
-  if (!mapped.unmapped.empty()) {
-    spec->warnings.push_back(absl::StrCat("text: words unknown to the model carry no meaning: ", QuotedList(mapped.unmapped)));
-  }
+  for (const std::string& w : *warnings) spec->warnings.push_back(absl::StrCat("text: ", w));
   if (static_cast<int>(words.size()) > max_tokens) {
     spec->warnings.push_back(absl::StrCat("text: only the first ", max_tokens, " of its ", words.size(),
                                           " words are read"));

@@ -17,11 +17,11 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "core/export/motion_export.h"
 #include "core/geometry/mesh_io.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
+#include "core/text/prompt_check.h"
 #include "core/util/device.h"
 #include "core/util/status_macros.h"
 #include "spdlog/spdlog.h"
@@ -71,21 +71,12 @@ absl::Status RunGenerate(const GenerateArgs& args) {
   SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, generator.ShapeEmbedding(mesh.vertices));
   torch::Tensor z_d;
   if (!args.text.empty()) {
-    // As the server's request check says it: mapped words, words that carry no meaning,
-    // and a refusal when no word means anything to the model.
+    // As the server's request check says it (core/text/prompt_check.h).
     if (bundle.prompt_mapper != nullptr) {
-      const MappedPrompt mapped = bundle.prompt_mapper->Map(args.text);
-      if (mapped.known_words == 0) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "--text: no word is known to the model or maps onto one through WordNet (it knows the ",
-            bundle.vocabulary.words().size(), " words of its training captions)"));
-      }
-      if (!mapped.mapped.empty()) {
-        spdlog::warn("text: words mapped through WordNet: {}", PromptMapper::DescribeMappings(mapped.mapped));
-      }
-      if (!mapped.unmapped.empty()) {
-        spdlog::warn("text: words unknown to the model carry no meaning: {}", absl::StrJoin(mapped.unmapped, ", "));
-      }
+      absl::StatusOr<std::vector<std::string>> warnings =
+          PromptWarnings(bundle.prompt_mapper->Map(args.text), bundle.vocabulary.words().size());
+      if (!warnings.ok()) return absl::InvalidArgumentError(absl::StrCat("--text: ", warnings.status().message()));
+      for (const std::string& w : *warnings) spdlog::warn("text: {}", w);
     }
     SMD_ASSIGN_OR_RETURN(z_d, generator.TextEmbedding(args.text));
   } else {
