@@ -4,7 +4,8 @@
 //   build/bench/smd_model_bench --benchmark_filter=Forward
 //
 // BM_Sgemm measures this machine's float32 matrix-multiply peak (1024^3) in the same run,
-// so the denoiser's GFLOP/s can be read as a fraction of it. BM_Sample reports wall time
+// so the denoiser's GFLOP/s can be read as a fraction of it. BM_LoadBundle times loading
+// the bundle (the target: under 2 s). BM_Sample reports wall time
 // per generated motion: 60 frames, both guidance scales (3 model rows per motion), for
 // each sampler and 1, 4 and 16 motions sampled together. --model defaults to the bundled
 // model; the bundle's weights do not change the speed, only its sizes do.
@@ -33,6 +34,18 @@ ModelBundle* Bundle() {
   }();
   return bundle;
 }
+
+// Reading the bundle from disk into a ready model (what smd-server and smd generate do
+// at start): the networks, the basis, the vocabulary and the WordNet mapper. The file's
+// pages are in the page cache after the first iteration, as on a server that restarts.
+void BM_LoadBundle(benchmark::State& state) {
+  for (auto _ : state) {
+    absl::StatusOr<ModelBundle> b = LoadModelBundle(g_model, torch::kCPU);
+    if (!b.ok()) return state.SkipWithError("model bundle not found (--model)");
+    benchmark::DoNotOptimize(b->config.k);
+  }
+}
+BENCHMARK(BM_LoadBundle)->Iterations(3)->Unit(benchmark::kMillisecond);
 
 // Multiply-adds of one denoiser forward over B motions of F frames (the layers of
 // core/model/stae.cc and spectral_codec.cc; norms, activations and softmax left out).

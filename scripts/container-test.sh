@@ -63,10 +63,10 @@ $PODMAN image inspect --format '{{json .HealthCheck}}' "$tag" | grep -q 'smd-cli
   --seed 1 --out "$work/walk.glb"
 [ -s "$work/walk.glb" ] || fail "no motion from the container"
 # A word the model never saw is mapped through the image's WordNet database, and said so.
-"$client" generate --server "127.0.0.1:$grpc" --text "a woman saunters forward" --frames 20 --steps 5 \
-  --seed 1 --out "$work/saunter.glb" 2>"$work/saunter.err" || { cat "$work/saunter.err"; fail "a paraphrase"; }
-grep -q 'words mapped through WordNet: "saunters"' "$work/saunter.err" ||
-  { cat "$work/saunter.err"; fail "the container's server did not map \"saunters\" through WordNet"; }
+"$client" generate --server "127.0.0.1:$grpc" --text "a woman bolts forward" --frames 20 --steps 5 \
+  --seed 1 --out "$work/bolt.glb" 2>"$work/bolt.err" || { cat "$work/bolt.err"; fail "a paraphrase"; }
+grep -q 'words mapped through WordNet: "bolts"' "$work/bolt.err" ||
+  { cat "$work/bolt.err"; fail "the container's server did not map \"bolts\" through WordNet"; }
 scrape=$(/usr/bin/python3 -c 'import sys, urllib.request; print(urllib.request.urlopen(sys.argv[1]).read().decode())' \
   "http://127.0.0.1:$metrics/metrics")
 grep -q 'smd_requests_total{code="OK"} 2' <<<"$scrape" || fail "/metrics"

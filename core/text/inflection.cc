@@ -25,13 +25,41 @@ bool SilentE(absl::string_view w) {
          !absl::EndsWith(w, "ye");
 }
 
+// The irregular verbs of movement and everyday prompts, whose regular forms ("gos",
+// "haves", "runned") would otherwise enter the vocabulary through paraphrases.
+struct Irregular {
+  const char *lemma, *third_person, *past;
+};
+constexpr Irregular kIrregular[] = {
+    {"be", "is", "was"},         {"have", "has", "had"},       {"do", "does", "did"},
+    {"go", "goes", "went"},      {"run", "runs", "ran"},       {"sit", "sits", "sat"},
+    {"stand", "stands", "stood"}, {"get", "gets", "got"},       {"throw", "throws", "threw"},
+    {"make", "makes", "made"},   {"take", "takes", "took"},    {"come", "comes", "came"},
+    {"fall", "falls", "fell"},   {"rise", "rises", "rose"},    {"arise", "arises", "arose"},
+    {"leap", "leaps", "leapt"},  {"spring", "springs", "sprang"}, {"fling", "flings", "flung"},
+    {"swing", "swings", "swung"}, {"lie", "lies", "lay"},      {"creep", "creeps", "crept"},
+    {"stride", "strides", "strode"}, {"shake", "shakes", "shook"}, {"strike", "strikes", "struck"},
+    {"hold", "holds", "held"},   {"bend", "bends", "bent"},    {"lead", "leads", "led"},
+    {"set", "sets", "set"},      {"put", "puts", "put"},       {"hit", "hits", "hit"},
+};
+
+const Irregular* FindIrregular(absl::string_view lemma) {
+  for (const Irregular& v : kIrregular) {
+    if (lemma == v.lemma) return &v;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::string Inflect(absl::string_view lemma, Inflection how) {
   const std::string w(lemma);
+  const Irregular* irregular = FindIrregular(w);
   switch (how) {
     case Inflection::kThirdPerson:
-      if (absl::EndsWith(w, "s") || absl::EndsWith(w, "x") || absl::EndsWith(w, "z") || absl::EndsWith(w, "ch") ||
+      if (irregular != nullptr) return irregular->third_person;
+      // go -> goes, echo -> echoes
+      if ((absl::EndsWith(w, "o") && w.size() >= 2 && !IsVowel(w[w.size() - 2])) || absl::EndsWith(w, "s") || absl::EndsWith(w, "x") || absl::EndsWith(w, "z") || absl::EndsWith(w, "ch") ||
           absl::EndsWith(w, "sh")) {
         return w + "es";
       }
@@ -43,6 +71,7 @@ std::string Inflect(absl::string_view lemma, Inflection how) {
       if (DoublesFinalConsonant(w)) return absl::StrCat(w, std::string(1, w.back()), "ing");
       return w + "ing";
     case Inflection::kPast:
+      if (irregular != nullptr) return irregular->past;
       if (absl::EndsWith(w, "e")) return w + "d";
       if (EndsConsonantY(w)) return w.substr(0, w.size() - 1) + "ied";
       if (DoublesFinalConsonant(w)) return absl::StrCat(w, std::string(1, w.back()), "ed");

@@ -145,11 +145,11 @@ TEST(RequestValidation, TextAndAction) {
 TEST(RequestValidation, UnknownWordsMapThroughWordNetWithAWarningNamingTheMapping) {
   SMD_WORDNET_OR_SKIP(wordnet);
   const GenerationSpec spec =
-      ExpectAccepted([](auto* r) { r->set_text("a woman saunters forward"); }, "a paraphrase");
+      ExpectAccepted([](auto* r) { r->set_text("a woman bolts forward"); }, "a paraphrase");
   ASSERT_EQ(spec.warnings.size(), 1u);
-  EXPECT_EQ(spec.warnings[0].rfind("text: words mapped through WordNet: \"saunters\" -> \"", 0), 0u)
+  EXPECT_EQ(spec.warnings[0].rfind("text: words mapped through WordNet: \"bolts\" -> \"", 0), 0u)
       << spec.warnings[0];
-  EXPECT_EQ(spec.text, "a woman saunters forward");  // the request's own text; the generator maps it
+  EXPECT_EQ(spec.text, "a woman bolts forward");  // the request's own text; the generator maps it
   // A prompt that is all paraphrase is served, not refused.
   ExpectAccepted([](auto* r) { r->set_text("he bolts"); }, "all mapped");
   // Nonsense still maps to nothing: refused, saying WordNet found nothing either.

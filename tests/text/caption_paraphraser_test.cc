@@ -52,7 +52,7 @@ TEST(CaptionParaphraser, AlternativesAreInflectedLikeTheWordAndMoreSpecificOnesA
   for (const std::string& w : throwing) EXPECT_EQ(w.substr(w.size() - 3), "ing") << w;
   EXPECT_TRUE(paraphraser.AlternativesOf("left").empty());
   EXPECT_TRUE(paraphraser.AlternativesOf("the").empty());
-  EXPECT_TRUE(paraphraser.AlternativesOf("ran").empty());  // irregular: left alone
+  EXPECT_TRUE(paraphraser.AlternativesOf("swam").empty());  // irregular and not in the table: left alone
   EXPECT_TRUE(paraphraser.Paraphrase("xqzvv the left", 1, 3).empty());
 }
 

@@ -20,6 +20,20 @@ TEST(Inflection, RegularRules) {
   EXPECT_EQ(Inflect("hike", Inflection::kPast), "hiked");
   EXPECT_EQ(Inflect("hurry", Inflection::kPast), "hurried");
   EXPECT_EQ(Inflect("walk", Inflection::kNone), "walk");
+  EXPECT_EQ(Inflect("echo", Inflection::kThirdPerson), "echoes");
+}
+
+// Irregular verbs: the regular rules gave "gos" and "haves", which paraphrases then taught
+// the model of 21 Dec 2026 as words.
+TEST(Inflection, IrregularVerbs) {
+  EXPECT_EQ(Inflect("go", Inflection::kThirdPerson), "goes");
+  EXPECT_EQ(Inflect("have", Inflection::kThirdPerson), "has");
+  EXPECT_EQ(Inflect("do", Inflection::kThirdPerson), "does");
+  EXPECT_EQ(Inflect("be", Inflection::kThirdPerson), "is");
+  EXPECT_EQ(Inflect("run", Inflection::kPast), "ran");
+  EXPECT_EQ(Inflect("sit", Inflection::kPast), "sat");
+  EXPECT_EQ(Inflect("go", Inflection::kGerund), "going");
+  EXPECT_EQ(InflectionOf("threw", "throw"), Inflection::kPast);
 }
 
 TEST(Inflection, OfAWordAgainstItsLemma) {
@@ -27,7 +41,8 @@ TEST(Inflection, OfAWordAgainstItsLemma) {
   EXPECT_EQ(InflectionOf("jogging", "jog"), Inflection::kGerund);
   EXPECT_EQ(InflectionOf("waved", "wave"), Inflection::kPast);
   EXPECT_EQ(InflectionOf("walk", "walk"), Inflection::kNone);
-  EXPECT_EQ(InflectionOf("ran", "run"), Inflection::kOther);  // irregular
+  EXPECT_EQ(InflectionOf("ran", "run"), Inflection::kPast);    // irregular, in the table
+  EXPECT_EQ(InflectionOf("swam", "swim"), Inflection::kOther);  // irregular, not in it
   EXPECT_EQ(InflectionOf("arms", "arm"), Inflection::kThirdPerson);  // a plural looks the same
 }
 
