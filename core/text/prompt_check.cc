@@ -2,6 +2,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 
 namespace smd {
 
@@ -12,6 +13,16 @@ std::string QuotedWords(const std::vector<std::string>& words) {
 }
 
 absl::StatusOr<std::vector<std::string>> PromptWarnings(const MappedPrompt& mapped, size_t vocabulary_words) {
+  // Grammar words are in the vocabulary too ("a", "the"), but a prompt of nothing else
+  // gives the model nothing to follow: its motion would be the unconditional one.
+  bool content = false;
+  for (absl::string_view w : absl::StrSplit(mapped.text, ' ', absl::SkipEmpty())) {
+    content = content || !PromptMapper::IsFunctionWord(w);
+  }
+  if (mapped.known_words > 0 && !content) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("has only grammar words (\"", mapped.text, "\"): nothing for the model to follow"));
+  }
   if (mapped.known_words == 0) {
     return absl::InvalidArgumentError(absl::StrCat("no word is known to the model or maps onto one through WordNet: ",
                                                    mapped.unmapped.empty() ? "it has only grammar words" : QuotedWords(mapped.unmapped), " (it knows the ", vocabulary_words,

@@ -21,7 +21,8 @@ namespace smd {
 
 // Warnings without a field name (callers prefix "text: " or "--text: "), in this order:
 // mapped words, then words unknown to the model. INVALID_ARGUMENT naming the unmapped
-// words and the vocabulary's size when `mapped` has no known word.
+// words and the vocabulary's size when `mapped` has no known word, and when its only
+// known words are grammar words ("the a").
 absl::StatusOr<std::vector<std::string>> PromptWarnings(const MappedPrompt& mapped, size_t vocabulary_words);
 
 // "\"a\", \"b\"": words quoted for a message.

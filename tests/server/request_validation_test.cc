@@ -131,6 +131,7 @@ TEST(RequestValidation, TextAndAction) {
       {"text", [](auto* r) { r->set_text("walks \xc3\x28 forward"); }},   // invalid UTF-8
       {"text", [](auto* r) { r->set_text("walks \xed\xa0\x80"); }},       // a UTF-16 surrogate
       {"text", [](auto* r) { r->set_text("zorblax quuxly"); }},            // no known word
+      {"text", [](auto* r) { r->set_text("the a"); }},                     // grammar words only
       {"action", [](auto* r) { r->set_action("moonwalk"); }},
       {"action", [](auto* r) { r->set_action(""); }},
   });

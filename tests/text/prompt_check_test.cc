@@ -20,8 +20,16 @@ TEST(PromptWarnings, MappedThenUnknownWordsAndARefusalWhenNothingIsKnown) {
   EXPECT_EQ((*w)[1], "words unknown to the model carry no meaning: \"zorbly\"");
 
   MappedPrompt known;
+  known.text = "a person walks";
   known.known_words = 3;
   EXPECT_TRUE(PromptWarnings(known, 120)->empty());
+
+  MappedPrompt grammar_only;  // known words, but none the model could follow
+  grammar_only.text = "the a";
+  grammar_only.known_words = 2;
+  absl::StatusOr<std::vector<std::string>> empty_prompt = PromptWarnings(grammar_only, 120);
+  EXPECT_EQ(empty_prompt.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(empty_prompt.status().message(), "has only grammar words (\"the a\"): nothing for the model to follow");
 
   MappedPrompt nothing;
   nothing.unmapped = {"zorbly", "quux"};
