@@ -86,7 +86,6 @@ size_t InvalidUtf8At(absl::string_view s) {
   return absl::string_view::npos;
 }
 
-// Quoted, comma-separated: "foo", "bar".
 // The text's words checked against what the trained text encoder knows, after WordNet
 // has mapped the unknown ones onto known ones (bundle.prompt_mapper): none known is
 // refused (the motion would ignore the prompt entirely); mapped words and words still

@@ -24,8 +24,9 @@ absl::StatusOr<std::vector<std::string>> PromptWarnings(const MappedPrompt& mapp
         absl::StrCat("has only grammar words (\"", mapped.text, "\"): nothing for the model to follow"));
   }
   if (mapped.known_words == 0) {
+    const std::string words = mapped.unmapped.empty() ? "it has only grammar words" : QuotedWords(mapped.unmapped);
     return absl::InvalidArgumentError(absl::StrCat("no word is known to the model or maps onto one through WordNet: ",
-                                                   mapped.unmapped.empty() ? "it has only grammar words" : QuotedWords(mapped.unmapped), " (it knows the ", vocabulary_words,
+                                                   words, " (it knows the ", vocabulary_words,
                                                    " words of its training captions)"));
   }
   std::vector<std::string> warnings;

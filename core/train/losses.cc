@@ -56,8 +56,9 @@ LossTerms ComputeLosses(const torch::Tensor& pred_n, const torch::Tensor& target
   l.coefficient = MaskedFrameMean(
       (err_n.slice(2, 0, k).square() * coefficient_weights).mean({2, 3}), mask);
 
-  torch::Tensor target = FromRootVelocity(normalizer.Denormalize(target_n));
-  torch::Tensor data_heading = HeadingAngle(target.select(2, k)).detach();
+  torch::Tensor target_rows = normalizer.Denormalize(target_n);
+  torch::Tensor data_heading = HeadingAngle(target_rows.select(2, k)).detach();
+  torch::Tensor target = FromRootVelocityAlong(target_rows, data_heading);
   torch::Tensor pred = FromRootVelocityAlong(normalizer.Denormalize(pred_n), data_heading);
   l.mesh = CanonicalMeshLoss(pred.slice(2, 0, k), target.slice(2, 0, k), mask, num_vertices);
   torch::Tensor root_err = pred.slice(2, k) - target.slice(2, k);  // [B, F, 2, 3]

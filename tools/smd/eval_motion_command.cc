@@ -412,6 +412,12 @@ absl::Status Run(const EvalMotionArgs& args) {
     report.rows.push_back(std::move(row));
   }
 
+  // What does not depend on the model (every model has the first one's k and actions).
+  std::vector<std::string> action_names;
+  for (const EvalClip* c : with_action) action_names.push_back(c->action);
+  const int k = bundle.config.k;
+  const int mm_texts = std::min<int>(args.mm_texts, static_cast<int>(test.size()));
+
   // Every model in turn, on the same clips, bodies, texts and seeds.
   for (size_t model_index = 0; model_index < models.size(); ++model_index) {
     ModelBundle other;
@@ -430,13 +436,9 @@ absl::Status Run(const EvalMotionArgs& args) {
     // The generator's inputs for the bodies: each test clip's shape in a T-pose, embedded once.
     MotionGenerator generator(&scored);
     SMD_ASSIGN_OR_RETURN(torch::Tensor shapes, generator.ShapeEmbeddings(targets));
-    std::vector<std::string> action_names;
-    for (const EvalClip* c : with_action) action_names.push_back(c->action);
     SMD_ASSIGN_OR_RETURN(torch::Tensor action_dynamic,
                          with_action.empty() ? absl::StatusOr<torch::Tensor>(torch::Tensor())
                                              : generator.ActionEmbeddings(action_names));
-    const int k = scored.config.k;
-    const int mm_texts = std::min<int>(args.mm_texts, static_cast<int>(test.size()));
 
     for (const Config& config : configs) {
       MotionEvalRow row;

@@ -71,8 +71,9 @@ absl::Status RunGenerate(const GenerateArgs& args) {
   SMD_ASSIGN_OR_RETURN(torch::Tensor z_s, generator.ShapeEmbedding(mesh.vertices));
   torch::Tensor z_d;
   if (!args.text.empty()) {
-    // As the server's request check says it (core/text/prompt_check.h).
-    if (bundle.prompt_mapper != nullptr) {
+    // As the server's request check says it (core/text/prompt_check.h); an external text
+    // encoder reads every word, so there is nothing to check.
+    if (bundle.prompt_mapper != nullptr && bundle.external_text == nullptr) {
       absl::StatusOr<std::vector<std::string>> warnings =
           PromptWarnings(bundle.prompt_mapper->Map(args.text), bundle.vocabulary.words().size());
       if (!warnings.ok()) return absl::InvalidArgumentError(absl::StrCat("--text: ", warnings.status().message()));
