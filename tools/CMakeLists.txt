@@ -9,6 +9,7 @@ add_executable(smd
   smd/eval_command.cc
   smd/eval_motion_command.cc
   smd/eval_motion_report.cc
+  smd/eval_denoise_command.cc
   smd/train_evaluator_command.cc
   smd/model_command.cc
   smd/capture_sources.cc

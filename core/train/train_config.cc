@@ -28,6 +28,7 @@ void BindTrain(JsonFields& f, TrainConfig* c) {
   f.Float("drop_dynamic", &c->drop_dynamic).Float("drop_shape", &c->drop_shape);
   f.Float("text_fraction", &c->text_fraction).Float("word_dropout", &c->word_dropout);
   f.Int("paraphrases", &c->paraphrases);
+  f.String("init", &c->init);
   f.Int("min_frames", &c->min_frames).Int("max_frames", &c->max_frames);
   f.Object("weights", [c](JsonFields& n) { BindWeights(n, &c->weights); });
 }

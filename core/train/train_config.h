@@ -31,6 +31,10 @@ struct TrainConfig {
   // Optional TorchScript text encoder (core/model/torchscript_text_encoder.h) used, frozen,
   // instead of the trained one; its width sets model.external_text_dim.
   std::string external_text_encoder;
+  // Optional checkpoint of an earlier run (its run directory's checkpoint.smdckpt) whose
+  // networks a new run starts from instead of random weights: a fine-tune. Its model and
+  // vocabulary must match this run's. Ignored once this run has a checkpoint of its own.
+  std::string init;
   StaeConfig model;
   int diffusion_steps = 1000;
   int batch = 16;

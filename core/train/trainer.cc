@@ -214,6 +214,48 @@ absl::StatusOr<int64_t> LoadCheckpoint(const std::string& path, Networks& nets,
   return step;
 }
 
+// FAILED_PRECONDITION naming the first weight of `loaded` whose shape differs from the one
+// in `target` (LibTorch's load takes the stored shapes as they are).
+absl::Status CheckSameShapes(const torch::nn::Module& loaded, const torch::nn::Module& target,
+                             const std::string& source, const std::string& key) {
+  auto target_params = target.named_parameters();
+  for (const auto& p : loaded.named_parameters()) {
+    const torch::Tensor* t = target_params.find(p.key());
+    if (t == nullptr || t->sizes() != p.value().sizes()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          source, ": the \"", key, "\" weight ", p.key(), " has shape ",
+          c10::str(p.value().sizes()), ", this run's ", t ? c10::str(t->sizes()) : "none",
+          " (another model config or vocabulary)"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// Only the networks of another run's checkpoint (TrainConfig::init): its step, optimizer
+// state and config are not this run's. Refused unless every weight fits this run's networks.
+absl::Status LoadNetworks(const std::string& path, const TrainConfig& c, int64_t vocabulary,
+                          Networks& nets, const torch::Device& device) {
+  SMD_ASSIGN_OR_RETURN(auto archive,
+                       ReadArchiveFile(path, kCheckpointMagic, kCheckpointVersion, device));
+  for (auto [key, target] : {std::pair<const char*, Stae*>{"stae", &nets.stae},
+                             std::pair<const char*, Stae*>{"ema_stae", &nets.ema_stae}}) {
+    Stae loaded(c.model);
+    loaded->to(device);
+    SMD_RETURN_IF_ERROR(ReadModule(*archive, key, loaded, path));
+    SMD_RETURN_IF_ERROR(CheckSameShapes(*loaded, **target, path, key));
+    CopyWeights(**target, *loaded);
+  }
+  for (auto [key, target] : {std::pair<const char*, DynamicEncoder*>{"dynamic", &nets.dynamic},
+                             std::pair<const char*, DynamicEncoder*>{"ema_dynamic", &nets.ema_dynamic}}) {
+    DynamicEncoder loaded(c.model, vocabulary);
+    loaded->to(device);
+    SMD_RETURN_IF_ERROR(ReadModule(*archive, key, loaded, path));
+    SMD_RETURN_IF_ERROR(CheckSameShapes(*loaded, **target, path, key));
+    CopyWeights(**target, *loaded);
+  }
+  return absl::OkStatus();
+}
+
 // The config with what the data decides filled in, as the run records it.
 absl::StatusOr<TrainConfig> Resolve(TrainConfig c, const Dataset& dataset, const ShapeModel& shape) {
   c.model.num_actions = std::max<int>(1, static_cast<int>(dataset.manifest().action_names.size()));
@@ -354,6 +396,9 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
     SMD_ASSIGN_OR_RETURN(step, LoadCheckpoint(checkpoint, nets, *opt, config_json, device));
     report.resumed_from = step;
     spdlog::info("resuming {} at step {}", checkpoint, step);
+  } else if (!c.init.empty()) {
+    SMD_RETURN_IF_ERROR(LoadNetworks(c.init, c, run.vocabulary.size(), nets, device));
+    spdlog::info("starting from the networks of {}", c.init);
   }
   // Only now: a refused resume must not overwrite the record of the run it refused.
   SMD_RETURN_IF_ERROR(WriteFileAtomically(c.out + "/config.json", config_json + "\n"));

@@ -383,6 +383,40 @@ TEST(Trainer, ResumeIsExact) {
   EXPECT_EQ(*ReadFileToString(resumed.out + "/config.json"), recorded);  // the run's record is kept
 }
 
+// A run started from another run's checkpoint (TrainConfig::init) begins with its networks:
+// with the learning rate and the EMA frozen, the bundle it writes holds the first run's
+// weights exactly. A checkpoint of another model config is refused, naming a weight.
+TEST(Trainer, InitStartsFromAnotherRunsNetworks) {
+  const Fixture& fx = Shared();
+  TrainConfig first = TinyTrainConfig(TempDir("init_first"));
+  first.steps = 10;
+  ASSERT_TRUE(TrainDenoiser(first, *fx.body, fx.basis, torch::kCPU, false).ok());
+  const std::string checkpoint = first.out + "/" + kCheckpointFileName;
+
+  TrainConfig tuned = first;
+  tuned.out = TempDir("init_tuned");
+  tuned.init = checkpoint;
+  tuned.steps = 2;
+  tuned.lr = 0;
+  tuned.ema_decay = 1;
+  tuned.seed = 7;
+  ASSERT_TRUE(TrainDenoiser(tuned, *fx.body, fx.basis, torch::kCPU, false).ok());
+  ModelBundle a = *LoadModelBundle(first.out + "/" + kBundleFileName, torch::kCPU);
+  ModelBundle b = *LoadModelBundle(tuned.out + "/" + kBundleFileName, torch::kCPU);
+  auto pa = a.stae->named_parameters(), pb = b.stae->named_parameters();
+  for (const auto& p : pa) EXPECT_TRUE(torch::equal(p.value(), pb[p.key()])) << p.key();
+  auto da = a.dynamic->named_parameters(), db = b.dynamic->named_parameters();
+  for (const auto& p : da) EXPECT_TRUE(torch::equal(p.value(), db[p.key()])) << p.key();
+
+  TrainConfig other = tuned;
+  other.out = TempDir("init_other");
+  other.model.feedforward = 48;
+  const absl::Status refused = TrainDenoiser(other, *fx.body, fx.basis, torch::kCPU, false).status();
+  EXPECT_EQ(refused.code(), absl::StatusCode::kFailedPrecondition) << refused;
+  EXPECT_NE(refused.message().find(checkpoint), std::string::npos) << refused;
+  EXPECT_NE(refused.message().find("has shape"), std::string::npos) << refused;
+}
+
 // Paraphrases of the captions (WordNet) widen the text encoder's vocabulary beyond the
 // captions' own words, the same on every run; bad counts are refused.
 TEST(Trainer, ParaphrasesAddWordsToTheVocabulary) {

@@ -34,9 +34,11 @@ void AddDataCommand(CLI::App& app, int* exit_code);
 void AddBodyCommand(CLI::App& app, int* exit_code);
 void AddTrainCommands(CLI::App& app, int* exit_code);  // train-shape, train
 void AddGenerateCommand(CLI::App& app, int* exit_code);
-void AddEvalCommand(CLI::App& app, int* exit_code);  // eval shape, eval motion
-// Registers `motion` under the `eval` subcommand (tools/smd/eval_motion_command.cc).
+void AddEvalCommand(CLI::App& app, int* exit_code);  // eval shape, eval motion, eval denoise
+// Register `motion` and `denoise` under the `eval` subcommand
+// (tools/smd/eval_motion_command.cc, tools/smd/eval_denoise_command.cc).
 void AddEvalMotionCommand(CLI::App& eval, int* exit_code);
+void AddEvalDenoiseCommand(CLI::App& eval, int* exit_code);
 void AddTrainEvaluatorCommand(CLI::App& app, int* exit_code);
 void AddModelCommand(CLI::App& app, int* exit_code);  // model defaults
 

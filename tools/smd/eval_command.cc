@@ -272,6 +272,7 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--device", args->device, "cpu, cuda or cuda:N")->capture_default_str();
   cmd->callback([args, exit_code] { ReportStatus(RunEval(*args), exit_code); });
   AddEvalMotionCommand(*eval, exit_code);
+  AddEvalDenoiseCommand(*eval, exit_code);
 }
 
 }  // namespace smd::tools
