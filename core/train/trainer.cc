@@ -103,6 +103,9 @@ LossTerms StepLosses(RunData& run, Stae& stae, DynamicEncoder& dynamic,
     }
     max_tokens = std::max<int>(max_tokens, static_cast<int>(tokens[b].size()));
     keep_d[b] = !train || u(rng) >= c.drop_dynamic;
+    // A sample with neither a caption nor an action trains the unconditional branch, not
+    // the first action (whose embedding action[b] = 0 would otherwise be).
+    if (a < 0 && mb.caption[b].empty()) keep_d[b] = false;
     keep_s[b] = !train || u(rng) >= c.drop_shape;
     const torch::Tensor& table = shapes[mb.subject[b]];
     shape_rows.push_back(
