@@ -2,25 +2,20 @@
 // procedural dataset that `smd data build` writes for the test.
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "core/util/file_util.h"
 #include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// The file's text, or "" if it cannot be read (a failed command may not have written it).
+std::string ReadAll(const std::string& path) { return ReadFileToString(path).value_or(""); }
 
 // From nearly clean walks (t = 50 of 1000) any model that denoises keeps the crops' pace;
 // both rows cover every reported noise level; an action the dataset lacks is refused.
