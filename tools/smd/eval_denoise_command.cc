@@ -68,7 +68,8 @@ double ForwardSpeed(const ModelBundle& bundle, const torch::Tensor& x_n) {
 
 // `count` crops of `frames` frames of the action, drawn with `seed`, and each crop's
 // subject's T-pose shape embedding. FAILED_PRECONDITION if the split has too few.
-absl::Status DrawCrops(const MotionTrainingSet& set, ModelBundle& bundle, int action_id, int count,
+absl::Status DrawCrops(const MotionTrainingSet& set, ModelBundle& bundle,
+                       const std::vector<std::string>& names, int action_id, int count,
                        int frames, uint64_t seed, const std::string& where, torch::Tensor* x0,
                        torch::Tensor* shapes) {
   std::mt19937_64 rng(seed);
@@ -77,7 +78,7 @@ absl::Status DrawCrops(const MotionTrainingSet& set, ModelBundle& bundle, int ac
     if (tries > 200 * count) {
       return absl::FailedPreconditionError(absl::StrCat(
           where, ": found ", rows.size(), " of ", count, " crops of ", frames,
-          " frames of that action; use a longer split or fewer --crops / --frames"));
+          " frames of ", names[action_id], "; use another split or fewer --crops / --frames"));
     }
     MotionBatch mb = set.SampleBatch(rng, 1, frames, frames);
     if (mb.action[0].item<int64_t>() != action_id || mb.mask.sum().item<int64_t>() < frames) continue;
@@ -124,7 +125,7 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
     SMD_ASSIGN_OR_RETURN(MotionTrainingSet set, MotionTrainingSet::Load(dataset, args.split, bundle.config.k));
     torch::NoGradGuard no_grad;
     torch::Tensor x0, shapes;
-    SMD_RETURN_IF_ERROR(DrawCrops(set, bundle, action_id, args.crops, args.frames, args.seed, where, &x0, &shapes));
+    SMD_RETURN_IF_ERROR(DrawCrops(set, bundle, names, action_id, args.crops, args.frames, args.seed, where, &x0, &shapes));
     MotionGenerator generator(&bundle);
     SMD_ASSIGN_OR_RETURN(torch::Tensor dynamic, generator.ActionEmbedding(args.action));
     const NoiseSchedule& schedule = generator.schedule();
