@@ -240,23 +240,19 @@ absl::Status LoadNetworks(const std::string& path, const TrainConfig& c, int64_t
                           Networks& nets, const torch::Device& device) {
   SMD_ASSIGN_OR_RETURN(auto archive,
                        ReadArchiveFile(path, kCheckpointMagic, kCheckpointVersion, device));
-  for (auto [key, target] : {std::pair<const char*, Stae*>{"stae", &nets.stae},
-                             std::pair<const char*, Stae*>{"ema_stae", &nets.ema_stae}}) {
-    Stae loaded(c.model);
+  // Read into a fresh module of this run's config, check, then copy: `target` keeps the
+  // tensors the optimiser holds.
+  auto load = [&](const char* key, auto& target, auto loaded) -> absl::Status {
     loaded->to(device);
     SMD_RETURN_IF_ERROR(ReadModule(*archive, key, loaded, path));
-    SMD_RETURN_IF_ERROR(CheckSameShapes(*loaded, **target, path, key));
-    CopyWeights(**target, *loaded);
-  }
-  for (auto [key, target] : {std::pair<const char*, DynamicEncoder*>{"dynamic", &nets.dynamic},
-                             std::pair<const char*, DynamicEncoder*>{"ema_dynamic", &nets.ema_dynamic}}) {
-    DynamicEncoder loaded(c.model, vocabulary);
-    loaded->to(device);
-    SMD_RETURN_IF_ERROR(ReadModule(*archive, key, loaded, path));
-    SMD_RETURN_IF_ERROR(CheckSameShapes(*loaded, **target, path, key));
-    CopyWeights(**target, *loaded);
-  }
-  return absl::OkStatus();
+    SMD_RETURN_IF_ERROR(CheckSameShapes(*loaded, *target, path, key));
+    CopyWeights(*target, *loaded);
+    return absl::OkStatus();
+  };
+  SMD_RETURN_IF_ERROR(load("stae", nets.stae, Stae(c.model)));
+  SMD_RETURN_IF_ERROR(load("ema_stae", nets.ema_stae, Stae(c.model)));
+  SMD_RETURN_IF_ERROR(load("dynamic", nets.dynamic, DynamicEncoder(c.model, vocabulary)));
+  return load("ema_dynamic", nets.ema_dynamic, DynamicEncoder(c.model, vocabulary));
 }
 
 // The config with what the data decides filled in, as the run records it.

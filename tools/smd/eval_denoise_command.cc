@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -91,12 +92,13 @@ absl::Status DrawCrops(const MotionTrainingSet& set, ModelBundle& bundle,
   return absl::OkStatus();
 }
 
-absl::StatusOr<torch::Tensor> Guided(ModelBundle& bundle, const torch::Tensor& x_t,
-                                     const std::vector<int>& t, const torch::Tensor& dynamic,
-                                     const torch::Tensor& shapes, const GuidanceScales& guidance) {
+// The guided x0 prediction [B, F, k + 2, 3] of every crop at timestep t.
+absl::StatusOr<torch::Tensor> Guided(ModelBundle& bundle, const torch::Tensor& x_t, int t,
+                                     const torch::Tensor& dynamic, const torch::Tensor& shapes,
+                                     const GuidanceScales& guidance) {
   std::vector<DenoiseItem> items;
   for (int64_t b = 0; b < x_t.size(0); ++b) {
-    items.push_back({x_t[b], t[b], dynamic, shapes[b], guidance});
+    items.push_back({x_t[b], t, dynamic, shapes[b], guidance});
   }
   SMD_ASSIGN_OR_RETURN(std::vector<torch::Tensor> x0, GuidedPredictions(bundle, items));
   return torch::stack(x0);
@@ -116,16 +118,20 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
   nlohmann::json report = nlohmann::json::array();
   std::printf("forward speed of the guided x0 prediction (m/s), %d %s crops of %d frames of %s\n",
               args.crops, args.split.c_str(), args.frames, args.action.c_str());
+  // The split, read once for every model of the same k (models compared usually share it).
+  std::optional<MotionTrainingSet> set;
   for (const std::string& path : args.models) {
     SMD_ASSIGN_OR_RETURN(ModelBundle bundle, LoadModelBundle(path, device));
     SMD_RETURN_IF_ERROR(FindAction(bundle, args.action).status());
     GenerateOptions options = DefaultGenerateOptions(bundle);
     SMD_RETURN_IF_ERROR(OverrideSampling(args.sampler, args.steps, args.guidance_dynamic,
                                          args.guidance_shape, &options));
-    SMD_ASSIGN_OR_RETURN(MotionTrainingSet set, MotionTrainingSet::Load(dataset, args.split, bundle.config.k));
+    if (!set.has_value() || set->k() != bundle.config.k) {
+      SMD_ASSIGN_OR_RETURN(set, MotionTrainingSet::Load(dataset, args.split, bundle.config.k));
+    }
     torch::NoGradGuard no_grad;
     torch::Tensor x0, shapes;
-    SMD_RETURN_IF_ERROR(DrawCrops(set, bundle, names, action_id, args.crops, args.frames, args.seed, where, &x0, &shapes));
+    SMD_RETURN_IF_ERROR(DrawCrops(*set, bundle, names, action_id, args.crops, args.frames, args.seed, where, &x0, &shapes));
     MotionGenerator generator(&bundle);
     SMD_ASSIGN_OR_RETURN(torch::Tensor dynamic, generator.ActionEmbedding(args.action));
     const NoiseSchedule& schedule = generator.schedule();
@@ -141,7 +147,7 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
       at::Generator gen = at::make_generator<at::CPUGeneratorImpl>(args.seed + t);
       torch::Tensor noise = torch::randn(x0_n.sizes(), gen, torch::kFloat32).to(x0_n.device());
       torch::Tensor x_t = schedule.QSample(x0_n, torch::full({B}, t, torch::kInt64).to(x0_n.device()), noise);
-      SMD_ASSIGN_OR_RETURN(torch::Tensor pred, Guided(bundle, x_t, std::vector<int>(B, t), dynamic, shapes, options.guidance));
+      SMD_ASSIGN_OR_RETURN(torch::Tensor pred, Guided(bundle, x_t, t, dynamic, shapes, options.guidance));
       noised.push_back(ForwardSpeed(bundle, pred));
     }
     // The sampler's path: the prediction at the first step at or below each level.
@@ -151,7 +157,7 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
     size_t next = 0;
     for (int i = 0; i < plan.num_steps(); ++i) {
       const int t = plan.timestep(i);
-      SMD_ASSIGN_OR_RETURN(torch::Tensor pred, Guided(bundle, x, std::vector<int>(B, t), dynamic, shapes, options.guidance));
+      SMD_ASSIGN_OR_RETURN(torch::Tensor pred, Guided(bundle, x, t, dynamic, shapes, options.guidance));
       while (next < levels.size() && (t <= levels[next] || i + 1 == plan.num_steps())) {
         along.push_back(ForwardSpeed(bundle, pred));
         ++next;
