@@ -15,6 +15,7 @@
 #include <torch/torch.h>
 
 #include "absl/status/statusor.h"
+#include "core/diffusion/noise_schedule.h"
 #include "core/model/model_bundle.h"
 #include "core/model/motion_generator.h"
 
@@ -32,23 +33,25 @@ class Denoiser {
   virtual absl::StatusOr<torch::Tensor> Decode(const torch::Tensor& x_n) = 0;
 
   virtual int64_t rows_per_frame() const = 0;  // k + 2
-  virtual int diffusion_steps() const = 0;     // T of the noise schedule
+  virtual const NoiseSchedule& schedule() const = 0;  // the one the model was trained with
   virtual torch::Device device() const = 0;    // where x_t lives
 };
 
 // The model bundle as a Denoiser. `bundle` must outlive it.
 class BundleDenoiser final : public Denoiser {
  public:
-  explicit BundleDenoiser(ModelBundle* bundle) : bundle_(bundle) {}
+  explicit BundleDenoiser(ModelBundle* bundle)
+      : bundle_(bundle), schedule_(*NoiseSchedule::Cosine(bundle->diffusion_steps, bundle->noise_shift)) {}
 
   absl::StatusOr<std::vector<torch::Tensor>> Predict(const std::vector<DenoiseItem>& items) override;
   absl::StatusOr<torch::Tensor> Decode(const torch::Tensor& x_n) override;
   int64_t rows_per_frame() const override { return bundle_->config.k + 2; }
-  int diffusion_steps() const override { return bundle_->diffusion_steps; }
+  const NoiseSchedule& schedule() const override { return schedule_; }
   torch::Device device() const override { return bundle_->basis.device(); }
 
  private:
   ModelBundle* bundle_;
+  NoiseSchedule schedule_;
 };
 
 }  // namespace smd::server

@@ -5,7 +5,6 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "core/model/text_vocabulary.h"
 #include "core/text/prompt_check.h"
 
@@ -95,21 +94,14 @@ absl::Status CheckTextWords(const std::string& text, const ModelBundle& bundle, 
   const std::vector<std::string> words = TokenizeCaption(text);
   if (words.empty()) return Invalid("text", "has no words");
   if (bundle.external_text != nullptr) return absl::OkStatus();
-  const int max_tokens = bundle.config.text_max_tokens;
-  // Only the words the encoder reads count: the first max_tokens.
-  std::vector<std::string> read(words.begin(), words.begin() + std::min<size_t>(words.size(), max_tokens));
   const PromptMapper no_mapping(bundle.vocabulary, nullptr);
   const PromptMapper& mapper = bundle.prompt_mapper != nullptr ? *bundle.prompt_mapper : no_mapping;
   absl::StatusOr<std::vector<std::string>> warnings =
-      PromptWarnings(mapper.Map(absl::StrJoin(read, " ")), bundle.vocabulary.words().size());
+      CheckPrompt(text, mapper, bundle.vocabulary.words().size(), bundle.config.text_max_tokens);
   if (!warnings.ok()) {
     return Invalid("text", absl::StrCat(warnings.status().message(), "; GetModelInfo lists its actions"));
   }
   for (const std::string& w : *warnings) spec->warnings.push_back(absl::StrCat("text: ", w));
-  if (static_cast<int>(words.size()) > max_tokens) {
-    spec->warnings.push_back(absl::StrCat("text: only the first ", max_tokens, " of its ", words.size(),
-                                          " words are read"));
-  }
   return absl::OkStatus();
 }
 

@@ -60,7 +60,7 @@ absl::Status EndedBefore(const GenerationJob& job, Clock::time_point now, absl::
 Scheduler::Scheduler(Denoiser* denoiser, SchedulerOptions options)
     : denoiser_(denoiser),
       options_(options),
-      schedule_(*NoiseSchedule::Cosine(denoiser->diffusion_steps())) {
+      schedule_(denoiser->schedule()) {
   active_work_.reserve(static_cast<size_t>(std::max(1, options_.max_rows)));
   thread_ = std::thread([this] { Loop(); });
 }

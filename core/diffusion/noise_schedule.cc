@@ -8,21 +8,31 @@
 
 namespace smd {
 
-absl::StatusOr<NoiseSchedule> NoiseSchedule::Cosine(int num_steps, double s) {
+absl::StatusOr<NoiseSchedule> NoiseSchedule::Cosine(int num_steps, double shift) {
   if (num_steps < 1) {
     return absl::InvalidArgumentError(
         absl::StrCat("diffusion steps must be at least 1, got ", num_steps));
   }
-  if (!(s > 0)) return absl::InvalidArgumentError("cosine schedule offset s must be > 0");
+  if (!(shift > 0) || !std::isfinite(shift)) {
+    return absl::InvalidArgumentError(absl::StrCat("noise shift must be finite and > 0, got ", shift));
+  }
+  constexpr double s = 0.008;
   auto f = [&](int t) {
     const double c = std::cos((static_cast<double>(t) / num_steps + s) / (1 + s) * M_PI / 2);
     return c * c;
   };
+  // The unclipped alpha_bar_t, shifted; shift 1 is left untouched so that models trained
+  // before the option sample exactly as they did.
+  const double shift2 = shift * shift;
+  auto target = [&](int t) {
+    const double ab = f(t) / f(0);
+    return shift == 1.0 ? ab : ab / (ab + shift2 * (1.0 - ab));
+  };
   std::vector<double> alpha_bar(num_steps + 1);
   alpha_bar[0] = 1.0;
-  double previous = 1.0;  // f(t-1) / f(0), unclipped
+  double previous = 1.0;  // target(t - 1), unclipped
   for (int t = 1; t <= num_steps; ++t) {
-    const double current = f(t) / f(0);
+    const double current = target(t);
     const double beta = std::min(1.0 - current / previous, kMaxBeta);
     alpha_bar[t] = alpha_bar[t - 1] * (1.0 - beta);
     previous = current;

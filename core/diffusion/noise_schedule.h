@@ -20,11 +20,19 @@ namespace smd {
 
 class NoiseSchedule {
  public:
-  // f(t) = cos^2(((t / T + s) / (1 + s)) * pi / 2), alpha_bar_t = f(t) / f(0), with
+  // f(t) = cos^2(((t / T + s) / (1 + s)) * pi / 2) with s = 0.008, alpha_bar_t = f(t) / f(0),
   // beta_t = min(1 - alpha_bar_t / alpha_bar_{t-1}, kMaxBeta) and alpha_bar recomputed as
-  // the product of (1 - beta) so the two stay consistent. INVALID_ARGUMENT unless
-  // num_steps >= 1 and s > 0.
-  static absl::StatusOr<NoiseSchedule> Cosine(int num_steps, double s = 0.008);
+  // the product of (1 - beta) so the two stay consistent.
+  //
+  // `shift` divides the signal-to-noise ratio alpha_bar / (1 - alpha_bar) of every t by
+  // shift^2 (log-SNR shifted by -2 log shift; Hoogeboom et al. 2023, "simple diffusion"):
+  // alpha_bar'_t = alpha_bar_t / (alpha_bar_t + shift^2 (1 - alpha_bar_t)). Why: a motion
+  // window is ~10^5 strongly correlated numbers, so under the plain schedule its content is
+  // still legible at high t and what kind of motion it becomes is settled in the top few
+  // steps; shift > 1 spreads that decision over more of the path. shift = 1 is the plain
+  // cosine schedule (every model before the option). INVALID_ARGUMENT unless num_steps >= 1
+  // and shift is finite and > 0.
+  static absl::StatusOr<NoiseSchedule> Cosine(int num_steps, double shift = 1.0);
   static constexpr double kMaxBeta = 0.999;
 
   int num_steps() const { return static_cast<int>(alpha_bar_.size()) - 1; }

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
+#include <unordered_set>
 
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -102,6 +104,28 @@ absl::StatusOr<GenerationDefaults> ParseGenerationDefaults(const nlohmann::json&
     return absl::DataLossError(absl::StrCat(field, ": ", g.message()));
   }
   return d;
+}
+
+// The prompt mapper of a bundle's vocabulary. A bundle stores the mapper's WordNet index
+// ("prompt_index", written since 22 Dec 2026), because building it takes a WordNet look-up
+// per word and part of speech and would make loading grow with the vocabulary; an older
+// bundle, or one written without WordNet, gets the index built here.
+absl::StatusOr<std::shared_ptr<const PromptMapper>> MakePromptMapper(const nlohmann::json& meta,
+                                                                     const TextVocabulary& vocabulary,
+                                                                     const WordNet* wordnet,
+                                                                     const std::string& path) {
+  auto stored = meta.find("prompt_index");
+  if (stored == meta.end() || wordnet == nullptr) return std::make_shared<const PromptMapper>(vocabulary, wordnet);
+  SMD_RETURN_IF_ERROR(Expect(stored->is_object(), path, "prompt_index must be an object"));
+  const std::unordered_set<std::string> known(vocabulary.words().begin(), vocabulary.words().end());
+  PromptMapper::LemmaIndex index;
+  for (const auto& [key, word] : stored->items()) {
+    SMD_RETURN_IF_ERROR(Expect(word.is_string() && known.count(word.get<std::string>()) > 0, path,
+                               absl::StrCat("prompt_index maps \"", key, "\" onto ", word.dump(),
+                                            ", which is not a word of the vocabulary")));
+    index.emplace(key, word.get<std::string>());
+  }
+  return std::make_shared<const PromptMapper>(vocabulary, wordnet, std::move(index));
 }
 
 }  // namespace
@@ -244,6 +268,7 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   nlohmann::json meta;
   meta["config"] = nlohmann::json::parse(StaeConfigToJson(b.config));
   meta["diffusion_steps"] = b.diffusion_steps;
+  meta["noise_shift"] = b.noise_shift;
   meta["generation_defaults"] = {{"sampler", SamplerKindName(b.defaults.sampler.kind)},
                                  {"steps", b.defaults.sampler.steps},
                                  {"guidance_dynamic", b.defaults.guidance.dynamic},
@@ -251,6 +276,9 @@ absl::Status SaveModelBundle(ModelBundle& b, const std::string& path) {
   meta["fps"] = b.fps;
   meta["action_names"] = b.action_names;
   meta["vocabulary"] = b.vocabulary.words();
+  if (b.prompt_mapper != nullptr && !b.prompt_mapper->lemma_index().empty()) {
+    meta["prompt_index"] = b.prompt_mapper->lemma_index();
+  }
   meta["body_model_id"] = b.body.body_model_id;
   meta["body_model_hash"] = Hex(b.body.body_model_hash);
   meta["topology_hash"] = Hex(b.body.topology_hash);
@@ -299,6 +327,13 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
   b.fps = meta.value("fps", 0.0);
   SMD_RETURN_IF_ERROR(Expect(b.diffusion_steps >= 1 && b.fps > 0, path,
                              "diffusion_steps and fps must be positive"));
+  if (meta.contains("noise_shift")) {
+    const nlohmann::json& shift = meta["noise_shift"];
+    SMD_RETURN_IF_ERROR(Expect(shift.is_number() && shift.get<double>() > 0 &&
+                                   std::isfinite(shift.get<double>()),
+                               path, absl::StrCat("noise_shift must be a number > 0, got ", shift.dump())));
+    b.noise_shift = shift.get<double>();
+  }
   SMD_ASSIGN_OR_RETURN(b.defaults, ParseGenerationDefaults(meta, b.diffusion_steps, path));
   b.action_names = meta.value("action_names", std::vector<std::string>{});
   SMD_RETURN_IF_ERROR(Expect(static_cast<int>(b.action_names.size()) == b.config.num_actions,
@@ -309,7 +344,7 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
   if (b.config.external_text_dim == 0) {
     absl::StatusOr<const WordNet*> wordnet = WordNet::Open();
     if (!wordnet.ok()) spdlog::warn("{}: prompts are not mapped through WordNet: {}", path, std::string(wordnet.status().message()));
-    b.prompt_mapper = std::make_shared<const PromptMapper>(b.vocabulary, wordnet.ok() ? *wordnet : nullptr);
+    SMD_ASSIGN_OR_RETURN(b.prompt_mapper, MakePromptMapper(meta, b.vocabulary, wordnet.ok() ? *wordnet : nullptr, path));
   }
   b.body.body_model_id = meta.value("body_model_id", "");
   SMD_ASSIGN_OR_RETURN(b.body.body_model_hash, ParseHex(meta, "body_model_hash", path));

@@ -115,6 +115,9 @@ struct ModelBundle {
   StaeConfig config;
   GenerationDefaults defaults;
   int diffusion_steps = 1000;
+  // The noise schedule is NoiseSchedule::Cosine(diffusion_steps, noise_shift), the one the
+  // model was trained with. A bundle written before the option has none: 1, the plain schedule.
+  double noise_shift = 1.0;
   double fps = 20;
   std::vector<std::string> action_names;
   TextVocabulary vocabulary;

@@ -25,7 +25,7 @@ GenerateOptions DefaultGenerateOptions(const ModelBundle& bundle) {
 }
 
 MotionGenerator::MotionGenerator(ModelBundle* bundle)
-    : bundle_(bundle), schedule_(*NoiseSchedule::Cosine(bundle->diffusion_steps)) {}
+    : bundle_(bundle), schedule_(*NoiseSchedule::Cosine(bundle->diffusion_steps, bundle->noise_shift)) {}
 
 absl::StatusOr<torch::Tensor> MotionGenerator::ShapeEmbedding(const Vertices& vertices) {
   SMD_ASSIGN_OR_RETURN(torch::Tensor z, ShapeEmbeddings({vertices}));

@@ -43,6 +43,9 @@ bool MayStandFor(const RelatedWord& r) {
 
 }  // namespace
 
+PromptMapper::PromptMapper(const TextVocabulary& vocabulary, const WordNet* wordnet, LemmaIndex index)
+    : wordnet_(wordnet), known_(vocabulary.words().begin(), vocabulary.words().end()), by_lemma_(std::move(index)) {}
+
 PromptMapper::PromptMapper(const TextVocabulary& vocabulary, const WordNet* wordnet) : wordnet_(wordnet) {
   // words() is in descending caption frequency, so the first word with a given dictionary
   // form is the one the captions use most; for a verb, its third person is preferred,

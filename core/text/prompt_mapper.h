@@ -17,9 +17,9 @@
 #ifndef SMD_CORE_TEXT_PROMPT_MAPPER_H_
 #define SMD_CORE_TEXT_PROMPT_MAPPER_H_
 
+#include <map>
 #include <optional>
 #include <string>
-#include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
@@ -50,8 +50,21 @@ class PromptMapper {
   // wander ("old" -> ... -> "then").
   static constexpr int kMaxHops = 2;  // verbs; nouns, adjectives and adverbs 1
 
-  // `wordnet` must outlive the mapper; nullptr maps nothing (every unknown word stays).
+  // "lemma/part of speech" -> the vocabulary word that stands for it ("walk/verb" ->
+  // "walks"): what the mapper maps onto.
+  using LemmaIndex = std::map<std::string, std::string>;
+
+  // Indexes the vocabulary through WordNet: a dictionary-form look-up per word and part of
+  // speech, about 0.8 ms a word (1.2 s for a 1,500-word vocabulary). `wordnet` must outlive
+  // the mapper; nullptr maps nothing (every unknown word stays).
   PromptMapper(const TextVocabulary& vocabulary, const WordNet* wordnet);
+  // The same mapper from the index an earlier one built (lemma_index()) over the same
+  // vocabulary and WordNet database, without the look-ups: a model bundle stores it, so
+  // that loading one does not grow with its vocabulary. REQUIRES: every value of `index`
+  // is a word of `vocabulary` (the bundle loader checks).
+  PromptMapper(const TextVocabulary& vocabulary, const WordNet* wordnet, LemmaIndex index);
+
+  const LemmaIndex& lemma_index() const { return by_lemma_; }
 
   MappedPrompt Map(absl::string_view text) const;
 
@@ -67,9 +80,7 @@ class PromptMapper {
 
   const WordNet* wordnet_;
   std::unordered_set<std::string> known_;
-  // "lemma/part of speech" -> the vocabulary word that stands for it ("walk/verb" ->
-  // "walks").
-  std::unordered_map<std::string, std::string> by_lemma_;
+  LemmaIndex by_lemma_;
 };
 
 }  // namespace smd

@@ -1,5 +1,7 @@
 #include "core/train/train_config.h"
 
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 #include "core/util/json_fields.h"
 #include "core/util/status_macros.h"
@@ -18,7 +20,8 @@ void BindTrain(JsonFields& f, TrainConfig* c) {
   f.String("shape_model", &c->shape_model).String("out", &c->out);
   f.String("external_text_encoder", &c->external_text_encoder);
   f.Object("model", [c](JsonFields& n) { BindStaeConfig(n, &c->model); });
-  f.Int("diffusion_steps", &c->diffusion_steps).Int("batch", &c->batch).Int64("steps", &c->steps);
+  f.Int("diffusion_steps", &c->diffusion_steps).Double("noise_shift", &c->noise_shift);
+  f.Int("batch", &c->batch).Int64("steps", &c->steps);
   f.String("optimizer", &c->optimizer).Float("lr", &c->lr).Float("weight_decay", &c->weight_decay);
   f.Int64("warmup_steps", &c->warmup_steps).Float("grad_clip", &c->grad_clip);
   f.Float("ema_decay", &c->ema_decay).Int64("checkpoint_every", &c->checkpoint_every);
@@ -127,6 +130,7 @@ absl::Status ValidateTrainConfig(const TrainConfig& c) {
   if (c.batch < 1 || c.steps < 1 || c.diffusion_steps < 1) {
     return fail("batch/steps/diffusion_steps", "must be >= 1");
   }
+  if (!(c.noise_shift > 0) || !std::isfinite(c.noise_shift)) return fail("noise_shift", "must be > 0");
   if (c.min_frames < 2 || c.max_frames < c.min_frames || c.max_frames > c.model.max_frames) {
     return fail("min_frames/max_frames",
                 absl::StrCat("need 2 <= min_frames <= max_frames <= model.max_frames (",

@@ -37,6 +37,9 @@ struct TrainConfig {
   std::string init;
   StaeConfig model;
   int diffusion_steps = 1000;
+  // The noise schedule's log-SNR shift (core/diffusion/noise_schedule.h); 1 is the plain
+  // cosine schedule. Written into the bundle, so that sampling uses the same schedule.
+  double noise_shift = 1.0;
   int batch = 16;
   int64_t steps = 3000;
   std::string optimizer = "adamw";  // "adam" or "adamw"

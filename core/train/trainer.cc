@@ -20,6 +20,8 @@
 #include "core/model/model_bundle.h"
 #include "core/spectral/tensor_transform.h"
 #include "core/text/caption_paraphraser.h"
+#include "core/text/prompt_mapper.h"
+#include "core/text/wordnet.h"
 #include "core/train/ema.h"
 #include "core/train/losses.h"
 #include "core/train/motion_training_set.h"
@@ -341,7 +343,7 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
     SMD_ASSIGN_OR_RETURN(torch::Tensor u, BasisTensor(basis, device, c.model.k));
     run.foot_basis = FootBasis(u, soles);
   }
-  SMD_ASSIGN_OR_RETURN(run.schedule, NoiseSchedule::Cosine(c.diffusion_steps));
+  SMD_ASSIGN_OR_RETURN(run.schedule, NoiseSchedule::Cosine(c.diffusion_steps, c.noise_shift));
   absl::StatusOr<MotionTrainingSet> val = MotionTrainingSet::Load(dataset, "val", c.model.k);
   if (val.ok()) {
     run.val = *std::move(val);
@@ -468,11 +470,18 @@ absl::StatusOr<TrainReport> TrainDenoiser(const TrainConfig& input_config, const
   ModelBundle bundle;
   bundle.config = c.model;
   bundle.diffusion_steps = c.diffusion_steps;
+  bundle.noise_shift = c.noise_shift;
   bundle.fps = m.fps;
   bundle.action_names = m.action_names;
   if (bundle.action_names.empty()) bundle.action_names = {"none"};
   bundle.vocabulary = run.vocabulary;
   bundle.external_text = external_text;
+  if (external_text == nullptr) {
+    // Indexed once here and stored, so that loading the bundle does not repeat it.
+    if (absl::StatusOr<const WordNet*> wordnet = WordNet::Open(); wordnet.ok()) {
+      bundle.prompt_mapper = std::make_shared<const PromptMapper>(bundle.vocabulary, *wordnet);
+    }
+  }
   bundle.stae = nets.ema_stae;
   bundle.dynamic = nets.ema_dynamic;
   bundle.normalizer = run.normalizer;

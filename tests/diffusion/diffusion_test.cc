@@ -35,6 +35,27 @@ TEST(NoiseSchedule, MatchesEquationSixAwayFromTheClip) {
 TEST(NoiseSchedule, RejectsBadSizes) {
   EXPECT_FALSE(NoiseSchedule::Cosine(0).ok());
   EXPECT_FALSE(NoiseSchedule::Cosine(10, 0).ok());
+  EXPECT_FALSE(NoiseSchedule::Cosine(10, -2).ok());
+  EXPECT_FALSE(NoiseSchedule::Cosine(10, std::nan("")).ok());
+  EXPECT_FALSE(NoiseSchedule::Cosine(10, INFINITY).ok());
+}
+
+// The shift divides every t's signal-to-noise ratio by shift^2 (away from the clip at T),
+// keeps the schedule monotone within (0, 1], and shift 1 is the plain schedule bit for bit.
+TEST(NoiseSchedule, ShiftDividesTheSignalToNoiseRatio) {
+  const NoiseSchedule plain = *NoiseSchedule::Cosine(1000);
+  const NoiseSchedule one = *NoiseSchedule::Cosine(1000, 1.0);
+  const NoiseSchedule shifted = *NoiseSchedule::Cosine(1000, 3.0);
+  auto snr = [](const NoiseSchedule& s, int t) { return s.alpha_bar(t) / (1 - s.alpha_bar(t)); };
+  for (int t = 0; t <= 1000; ++t) ASSERT_EQ(one.alpha_bar(t), plain.alpha_bar(t)) << t;
+  for (int t : {1, 100, 500, 800, 950}) {
+    EXPECT_NEAR(snr(shifted, t) / snr(plain, t), 1.0 / 9.0, 1e-9) << t;
+  }
+  EXPECT_EQ(shifted.alpha_bar(0), 1.0);
+  for (int t = 1; t <= 1000; ++t) {
+    ASSERT_LT(shifted.alpha_bar(t), shifted.alpha_bar(t - 1)) << t;
+    ASSERT_LE(shifted.beta(t), NoiseSchedule::kMaxBeta + 1e-12) << t;
+  }
 }
 
 TEST(NoiseSchedule, QSampleHasTheForwardMoments) {

@@ -20,6 +20,7 @@
 #include "core/util/status_macros.h"
 #include "tests/testing/fuzz_corpus.h"
 #include "tests/testing/procedural_bodies.h"
+#include "tests/testing/wordnet.h"
 
 namespace smd {
 namespace {
@@ -443,6 +444,51 @@ TEST(ModelBundle, CarriesItsGenerationDefaults) {
   bad = SavedAndLoaded(bundle, "bad-guidance.smdmodel");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("guidance_shape"), std::string::npos) << bad.status();
+}
+
+// The bundle carries the noise schedule it was trained with, and generation samples on it.
+TEST(ModelBundle, CarriesItsNoiseSchedule) {
+  torch::manual_seed(6);
+  ModelBundle bundle = TinyBundle();
+  EXPECT_EQ(bundle.noise_shift, 1.0);
+  bundle.noise_shift = 2.5;
+  absl::StatusOr<ModelBundle> loaded = SavedAndLoaded(bundle, "shifted.smdmodel");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_EQ(loaded->noise_shift, 2.5);
+  MotionGenerator generator(&*loaded);
+  const NoiseSchedule expected = *NoiseSchedule::Cosine(loaded->diffusion_steps, 2.5);
+  const NoiseSchedule plain = *NoiseSchedule::Cosine(loaded->diffusion_steps);
+  const int t = loaded->diffusion_steps / 2;
+  EXPECT_EQ(generator.schedule().alpha_bar(t), expected.alpha_bar(t));
+  EXPECT_LT(generator.schedule().alpha_bar(t), plain.alpha_bar(t));
+
+  bundle.noise_shift = -1;
+  absl::StatusOr<ModelBundle> bad = SavedAndLoaded(bundle, "bad-shift.smdmodel");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("noise_shift"), std::string::npos) << bad.status();
+}
+
+// The bundle stores its prompt mapper's WordNet index and loads it back instead of
+// indexing its vocabulary again; an index that maps onto a word the model lacks is refused.
+TEST(ModelBundle, StoresItsPromptIndex) {
+  SMD_WORDNET_OR_SKIP(wordnet);
+  torch::manual_seed(6);
+  ModelBundle bundle = TinyBundle();
+  bundle.prompt_mapper = std::make_shared<const PromptMapper>(bundle.vocabulary, wordnet);
+  ASSERT_FALSE(bundle.prompt_mapper->lemma_index().empty());
+  absl::StatusOr<ModelBundle> loaded = SavedAndLoaded(bundle, "indexed.smdmodel");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  ASSERT_NE(loaded->prompt_mapper, nullptr);
+  EXPECT_EQ(loaded->prompt_mapper->lemma_index(), bundle.prompt_mapper->lemma_index());
+  EXPECT_EQ(loaded->prompt_mapper->Map("a person strolls").text, "a person walks");
+
+  PromptMapper::LemmaIndex bad = bundle.prompt_mapper->lemma_index();
+  bad["walk/verb"] = "flies";
+  bundle.prompt_mapper = std::make_shared<const PromptMapper>(bundle.vocabulary, wordnet, bad);
+  absl::StatusOr<ModelBundle> refused = SavedAndLoaded(bundle, "bad-index.smdmodel");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("prompt_index"), std::string::npos) << refused.status();
+  EXPECT_NE(refused.status().message().find("flies"), std::string::npos) << refused.status();
 }
 
 TEST(MotionGenerator, BatchedEmbeddingsEqualSingleOnes) {

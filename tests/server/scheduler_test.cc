@@ -57,7 +57,7 @@ class ScriptedDenoiser final : public Denoiser {
   }
   absl::StatusOr<torch::Tensor> Decode(const torch::Tensor& x_n) override { return x_n.clone(); }
   int64_t rows_per_frame() const override { return 4; }
-  int diffusion_steps() const override { return 100; }
+  const NoiseSchedule& schedule() const override { return schedule_; }
   torch::Device device() const override { return torch::kCPU; }
 
   // Forwards wait from Hold() until Release(); WaitUntilHeld() returns once one waits.
@@ -94,6 +94,7 @@ class ScriptedDenoiser final : public Denoiser {
   }
 
  private:
+  const NoiseSchedule schedule_ = *NoiseSchedule::Cosine(100);
   absl::Mutex mu_;
   bool held_ ABSL_GUARDED_BY(mu_) = false;
   int waiting_ ABSL_GUARDED_BY(mu_) = 0;  // forwards waiting for Release

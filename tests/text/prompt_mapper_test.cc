@@ -45,6 +45,26 @@ TEST(PromptMapper, GrammarWordsAreNeverMappedAndNonsenseStaysUnknown) {
   EXPECT_FALSE(PromptMapper::IsFunctionWord("walks"));
 }
 
+// A mapper made from another's index (what a model bundle stores) maps as the one that
+// built it, without WordNet look-ups of its own vocabulary.
+TEST(PromptMapper, AStoredIndexMapsAsTheOneThatBuiltIt) {
+  SMD_WORDNET_OR_SKIP(wordnet);
+  const PromptMapper built(Vocabulary(), wordnet);
+  ASSERT_FALSE(built.lemma_index().empty());
+  EXPECT_EQ(built.lemma_index().at("walk/verb"), "walks");
+  const PromptMapper stored(Vocabulary(), wordnet, built.lemma_index());
+  EXPECT_EQ(stored.lemma_index(), built.lemma_index());
+  for (const char* prompt : {"A woman saunters forward", "he sprints", "someone tosses a ball", "jumped",
+                             "he it xqzvv", "a runner hops"}) {
+    const MappedPrompt a = built.Map(prompt);
+    const MappedPrompt b = stored.Map(prompt);
+    EXPECT_EQ(a.text, b.text) << prompt;
+    EXPECT_EQ(PromptMapper::DescribeMappings(a.mapped), PromptMapper::DescribeMappings(b.mapped)) << prompt;
+    EXPECT_EQ(a.unmapped, b.unmapped) << prompt;
+    EXPECT_EQ(a.known_words, b.known_words) << prompt;
+  }
+}
+
 TEST(PromptMapper, WithoutWordNetNothingIsMapped) {
   PromptMapper mapper(Vocabulary(), nullptr);
   const MappedPrompt m = mapper.Map("a woman saunters");

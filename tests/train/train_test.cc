@@ -470,6 +470,26 @@ TEST(Trainer, ExternalTextEncoderTravelsInTheBundle) {
   EXPECT_FALSE(torch::allclose(a, b));
 }
 
+// A run trained on a shifted noise schedule writes it into the bundle, so that sampling
+// walks the schedule the model learned; a shift that makes no schedule is refused.
+TEST(Trainer, WritesItsNoiseScheduleIntoTheBundle) {
+  const Fixture& fx = Shared();
+  TrainConfig c = TinyTrainConfig(TempDir("noise_shift"));
+  c.steps = 2;
+  c.noise_shift = 2.0;
+  absl::StatusOr<TrainReport> r = TrainDenoiser(c, *fx.body, fx.basis, torch::kCPU, false);
+  ASSERT_TRUE(r.ok()) << r.status();
+  absl::StatusOr<ModelBundle> bundle = LoadModelBundle(r->bundle, torch::kCPU);
+  ASSERT_TRUE(bundle.ok()) << bundle.status();
+  EXPECT_EQ(bundle->noise_shift, 2.0);
+  for (double bad : {0.0, -1.0}) {
+    c.noise_shift = bad;
+    const absl::Status refused = ValidateTrainConfig(c);
+    EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_NE(refused.message().find("noise_shift"), std::string::npos) << refused;
+  }
+}
+
 TEST(ShapeTrainer, WritesAModelThatLoads) {
   const Fixture& fx = Shared();
   absl::StatusOr<ShapeModel> m = LoadShapeModel(fx.shape_model, torch::kCPU);

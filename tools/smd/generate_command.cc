@@ -74,8 +74,8 @@ absl::Status RunGenerate(const GenerateArgs& args) {
     // As the server's request check says it (core/text/prompt_check.h); an external text
     // encoder reads every word, so there is nothing to check.
     if (bundle.prompt_mapper != nullptr && bundle.external_text == nullptr) {
-      absl::StatusOr<std::vector<std::string>> warnings =
-          PromptWarnings(bundle.prompt_mapper->Map(args.text), bundle.vocabulary.words().size());
+      absl::StatusOr<std::vector<std::string>> warnings = CheckPrompt(
+          args.text, *bundle.prompt_mapper, bundle.vocabulary.words().size(), bundle.config.text_max_tokens);
       if (!warnings.ok()) return absl::InvalidArgumentError(absl::StrCat("--text: ", warnings.status().message()));
       for (const std::string& w : *warnings) spdlog::warn("text: {}", w);
     }
