@@ -13,8 +13,9 @@ absl::StatusOr<NoiseSchedule> NoiseSchedule::Cosine(int num_steps, double shift)
     return absl::InvalidArgumentError(
         absl::StrCat("diffusion steps must be at least 1, got ", num_steps));
   }
-  if (!(shift > 0) || !std::isfinite(shift)) {
-    return absl::InvalidArgumentError(absl::StrCat("noise shift must be finite and > 0, got ", shift));
+  if (!(shift >= kMinShift && shift <= kMaxShift)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("noise shift must be in [", kMinShift, ", ", kMaxShift, "], got ", shift));
   }
   constexpr double s = 0.008;
   auto f = [&](int t) {

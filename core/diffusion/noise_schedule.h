@@ -31,9 +31,12 @@ class NoiseSchedule {
   // still legible at high t and what kind of motion it becomes is settled in the top few
   // steps; shift > 1 spreads that decision over more of the path. shift = 1 is the plain
   // cosine schedule (every model before the option). INVALID_ARGUMENT unless num_steps >= 1
-  // and shift is finite and > 0.
+  // and shift is in [kMinShift, kMaxShift] (beyond them the least or the most noisy steps
+  // stop being steps of a schedule: shift 64 already noises t = 1 to alpha_bar 0.86).
   static absl::StatusOr<NoiseSchedule> Cosine(int num_steps, double shift = 1.0);
   static constexpr double kMaxBeta = 0.999;
+  static constexpr double kMinShift = 1.0 / 64;
+  static constexpr double kMaxShift = 64;
 
   int num_steps() const { return static_cast<int>(alpha_bar_.size()) - 1; }
   // t in [0, T]; alpha_bar(0) = 1.

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "core/diffusion/noise_schedule.h"
 #include "core/geometry/topology.h"
 #include "core/motion/foot_contact.h"
 #include "core/model/module_arrays.h"
@@ -329,9 +330,10 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                              "diffusion_steps and fps must be positive"));
   if (meta.contains("noise_shift")) {
     const nlohmann::json& shift = meta["noise_shift"];
-    SMD_RETURN_IF_ERROR(Expect(shift.is_number() && shift.get<double>() > 0 &&
-                                   std::isfinite(shift.get<double>()),
-                               path, absl::StrCat("noise_shift must be a number > 0, got ", shift.dump())));
+    SMD_RETURN_IF_ERROR(Expect(shift.is_number() && shift.get<double>() >= NoiseSchedule::kMinShift &&
+                                   shift.get<double>() <= NoiseSchedule::kMaxShift,
+                               path, absl::StrCat("noise_shift must be a number in [", NoiseSchedule::kMinShift, ", ",
+                                                  NoiseSchedule::kMaxShift, "], got ", shift.dump())));
     b.noise_shift = shift.get<double>();
   }
   SMD_ASSIGN_OR_RETURN(b.defaults, ParseGenerationDefaults(meta, b.diffusion_steps, path));

@@ -1,8 +1,7 @@
 #include "core/train/train_config.h"
 
-#include <cmath>
-
 #include "absl/strings/str_cat.h"
+#include "core/diffusion/noise_schedule.h"
 #include "core/util/json_fields.h"
 #include "core/util/status_macros.h"
 
@@ -130,7 +129,9 @@ absl::Status ValidateTrainConfig(const TrainConfig& c) {
   if (c.batch < 1 || c.steps < 1 || c.diffusion_steps < 1) {
     return fail("batch/steps/diffusion_steps", "must be >= 1");
   }
-  if (!(c.noise_shift > 0) || !std::isfinite(c.noise_shift)) return fail("noise_shift", "must be > 0");
+  if (!(c.noise_shift >= NoiseSchedule::kMinShift && c.noise_shift <= NoiseSchedule::kMaxShift)) {
+    return fail("noise_shift", absl::StrCat("must be in [", NoiseSchedule::kMinShift, ", ", NoiseSchedule::kMaxShift, "]"));
+  }
   if (c.min_frames < 2 || c.max_frames < c.min_frames || c.max_frames > c.model.max_frames) {
     return fail("min_frames/max_frames",
                 absl::StrCat("need 2 <= min_frames <= max_frames <= model.max_frames (",

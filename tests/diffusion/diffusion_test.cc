@@ -38,6 +38,9 @@ TEST(NoiseSchedule, RejectsBadSizes) {
   EXPECT_FALSE(NoiseSchedule::Cosine(10, -2).ok());
   EXPECT_FALSE(NoiseSchedule::Cosine(10, std::nan("")).ok());
   EXPECT_FALSE(NoiseSchedule::Cosine(10, INFINITY).ok());
+  EXPECT_FALSE(NoiseSchedule::Cosine(10, 1e-300).ok());  // every alpha_bar would be 1
+  EXPECT_FALSE(NoiseSchedule::Cosine(10, 65).ok());
+  EXPECT_TRUE(NoiseSchedule::Cosine(10, NoiseSchedule::kMaxShift).ok());
 }
 
 // The shift divides every t's signal-to-noise ratio by shift^2 (away from the clip at T),

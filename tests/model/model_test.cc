@@ -462,10 +462,12 @@ TEST(ModelBundle, CarriesItsNoiseSchedule) {
   EXPECT_EQ(generator.schedule().alpha_bar(t), expected.alpha_bar(t));
   EXPECT_LT(generator.schedule().alpha_bar(t), plain.alpha_bar(t));
 
-  bundle.noise_shift = -1;
-  absl::StatusOr<ModelBundle> bad = SavedAndLoaded(bundle, "bad-shift.smdmodel");
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("noise_shift"), std::string::npos) << bad.status();
+  for (double shift : {-1.0, 1e-300, 1e300}) {
+    bundle.noise_shift = shift;
+    absl::StatusOr<ModelBundle> bad = SavedAndLoaded(bundle, "bad-shift.smdmodel");
+    ASSERT_FALSE(bad.ok()) << shift;
+    EXPECT_NE(bad.status().message().find("noise_shift"), std::string::npos) << bad.status();
+  }
 }
 
 // The bundle stores its prompt mapper's WordNet index and loads it back instead of

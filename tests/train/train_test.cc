@@ -482,7 +482,7 @@ TEST(Trainer, WritesItsNoiseScheduleIntoTheBundle) {
   absl::StatusOr<ModelBundle> bundle = LoadModelBundle(r->bundle, torch::kCPU);
   ASSERT_TRUE(bundle.ok()) << bundle.status();
   EXPECT_EQ(bundle->noise_shift, 2.0);
-  for (double bad : {0.0, -1.0}) {
+  for (double bad : {0.0, -1.0, 1e-300, 1e300}) {
     c.noise_shift = bad;
     const absl::Status refused = ValidateTrainConfig(c);
     EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << bad;
