@@ -164,7 +164,13 @@ TEST(SmdClient, EachFailureHasItsMessageAndExitStatus) {
   EXPECT_EQ(r.exit_code, 13);  // 10 + INVALID_ARGUMENT
   EXPECT_NE(r.err.find("INVALID_ARGUMENT"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("unknown action \"dance\""), std::string::npos) << r.err;
-  r = RunClient({"generate", "--server", Server().address(), "--action", "jump", "--frames", "60",
+  // A server of its own: one that has measured its steps (the shared one, once other tests
+  // in this process have used it) refuses a deadline it cannot meet at once, with
+  // RESOURCE_EXHAUSTED (the server tests cover that); a new one admits the request and the
+  // deadline passes while it runs.
+  ServerProcess unmeasured({"--model", BundledModel()});
+  ASSERT_TRUE(unmeasured.Start()) << unmeasured.error();
+  r = RunClient({"generate", "--server", unmeasured.address(), "--action", "jump", "--frames", "60",
                  "--deadline", "0.02", "--out", TempDirectory() + "/x.npz"});
   EXPECT_EQ(r.exit_code, 14) << r.err;  // DEADLINE_EXCEEDED
   EXPECT_NE(r.err.find("raise --deadline"), std::string::npos) << r.err;
