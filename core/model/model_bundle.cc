@@ -330,11 +330,11 @@ absl::StatusOr<ModelBundle> LoadModelBundle(const std::string& path, const c10::
                              "diffusion_steps and fps must be positive"));
   if (meta.contains("noise_shift")) {
     const nlohmann::json& shift = meta["noise_shift"];
-    SMD_RETURN_IF_ERROR(Expect(shift.is_number() && shift.get<double>() >= NoiseSchedule::kMinShift &&
-                                   shift.get<double>() <= NoiseSchedule::kMaxShift,
-                               path, absl::StrCat("noise_shift must be a number in [", NoiseSchedule::kMinShift, ", ",
-                                                  NoiseSchedule::kMaxShift, "], got ", shift.dump())));
+    SMD_RETURN_IF_ERROR(Expect(shift.is_number(), path, absl::StrCat("noise_shift must be a number, got ", shift.dump())));
     b.noise_shift = shift.get<double>();
+    // The schedule itself says which shifts make one; MotionGenerator relies on it.
+    absl::Status schedule = NoiseSchedule::Cosine(b.diffusion_steps, b.noise_shift).status();
+    SMD_RETURN_IF_ERROR(Expect(schedule.ok(), path, absl::StrCat("noise_shift: ", schedule.message())));
   }
   SMD_ASSIGN_OR_RETURN(b.defaults, ParseGenerationDefaults(meta, b.diffusion_steps, path));
   b.action_names = meta.value("action_names", std::vector<std::string>{});

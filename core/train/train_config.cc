@@ -129,6 +129,8 @@ absl::Status ValidateTrainConfig(const TrainConfig& c) {
   if (c.batch < 1 || c.steps < 1 || c.diffusion_steps < 1) {
     return fail("batch/steps/diffusion_steps", "must be >= 1");
   }
+  // NoiseSchedule's own bounds, read from its header: calling Cosine here would link the
+  // torch-free config parser (and its fuzzer) against LibTorch.
   if (!(c.noise_shift >= NoiseSchedule::kMinShift && c.noise_shift <= NoiseSchedule::kMaxShift)) {
     return fail("noise_shift", absl::StrCat("must be in [", NoiseSchedule::kMinShift, ", ", NoiseSchedule::kMaxShift, "]"));
   }
