@@ -21,6 +21,7 @@ void BindStaeConfig(JsonFields& f, StaeConfig* c) {
   f.Int("num_actions", &c->num_actions).Int("text_width", &c->text_width);
   f.Int("text_layers", &c->text_layers).Int("text_heads", &c->text_heads);
   f.Int("text_max_tokens", &c->text_max_tokens).Int("external_text_dim", &c->external_text_dim);
+  f.Bool("root_path", &c->root_path);
   f.Object("codec", [c](JsonFields& n) { BindCodec(n, &c->codec); });
 }
 

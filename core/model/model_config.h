@@ -39,6 +39,15 @@ struct StaeConfig {
   // (torchscript_text_encoder.h) followed by a trained projection, instead of the
   // trained text encoder.
   int external_text_dim = 0;
+  // The root rows' own way into and out of each frame token: a linear embedding of a
+  // frame's two root rows added to its spectral features, and a linear head from the
+  // token added to the decoder's root rows. Without it the root rows enter only as two
+  // of the k + 2 rows the spectral convolutions mix with the highest frequencies, and a
+  // model reads its pace from the pose alone: `smd eval denoise` showed x_t's root rows
+  // had no effect on the predicted velocity even at t = 50 (docs/MODEL.md), so along the
+  // sampler's path, whose early poses are blurred, walks slowed to a stop. False for
+  // bundles written before it (their files have no such key); the training presets set it.
+  bool root_path = false;
 };
 
 struct ShapeAutoencoderConfig {

@@ -32,6 +32,13 @@ StaeImpl::StaeImpl(const StaeConfig& c) : config_(c) {
     psi_b_->weight.mul_(0.1);
     psi_b_->bias.zero_();
   }
+  if (c.root_path) {
+    root_in_ = register_module("root_in", torch::nn::Linear(6, d));
+    root_out_ = register_module("root_out", torch::nn::Linear(d, 6));
+    torch::NoGradGuard no_grad;
+    root_out_->weight.zero_();
+    root_out_->bias.zero_();
+  }
   auto layer = torch::nn::TransformerEncoderLayer(
       torch::nn::TransformerEncoderLayerOptions(d, c.heads)
           .dim_feedforward(c.feedforward)
@@ -54,6 +61,7 @@ torch::Tensor StaeImpl::forward(const StaeInput& in) {
   TORCH_CHECK(R == config_.k + 2, "motion rows ", R, " != k + 2 = ", config_.k + 2);
 
   torch::Tensor h = encoder_(in.x_t.reshape({B * F, R, 3})).view({B, F, d});
+  if (!root_in_.is_empty()) h = h + root_in_(in.x_t.slice(2, config_.k).reshape({B, F, 6}));
 
   torch::Tensor z_s = torch::where(in.keep_shape.unsqueeze(1), in.shape,
                                    null_shape_.unsqueeze(0).expand({B, -1}));
@@ -74,7 +82,10 @@ torch::Tensor StaeImpl::forward(const StaeInput& in) {
                                             /*src_key_padding_mask=*/ignore)
                           .transpose(0, 1);
   out = out.slice(1, 1).reshape({B * F, d});
-  return decoder_(out).view({B, F, R, 3});
+  torch::Tensor x0 = decoder_(out).view({B, F, R, 3});
+  if (root_out_.is_empty()) return x0;
+  torch::Tensor root = x0.slice(2, config_.k) + root_out_(out).view({B, F, 2, 3});
+  return torch::cat({x0.slice(2, 0, config_.k), root}, 2);
 }
 
 }  // namespace smd

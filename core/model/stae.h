@@ -8,6 +8,10 @@
 //   tokens:  [z_td, h_1 .. h_F] + positional encoding -> Transformer encoder (masked)
 //   out:     x0_f = SpectralDecoder(token_f)                       [B, F, k + 2, 3]
 //
+// With config.root_path (model_config.h says why) a frame's two root rows also enter its
+// features, h_f += W_in root(x_t[f]), and leave by their own head, root(x0_f) +=
+// W_out token_f; W_out starts at zero, so such a model starts as one without the path.
+//
 // The stylization block is applied to the frame features, as in the paper's figure (the
 // authors' code applies it to every token; METHOD-NOTES allows either): the shape is a
 // property of each frame's mesh, not of the step token. psi_w's bias starts at 1 so the
@@ -52,6 +56,7 @@ class StaeImpl : public torch::nn::Module {
   SpectralDecoder decoder_{nullptr};
   torch::nn::Sequential time_mlp_{nullptr};
   torch::nn::Linear phi_{nullptr}, psi_w_{nullptr}, psi_b_{nullptr};
+  torch::nn::Linear root_in_{nullptr}, root_out_{nullptr};  // config.root_path only
   torch::nn::TransformerEncoder transformer_{nullptr};
   torch::Tensor null_dynamic_, null_shape_;  // parameters
   torch::Tensor positions_;                  // buffer [max_frames + 1, latent]

@@ -57,6 +57,8 @@ absl::StatusOr<std::string> PresetName(const nlohmann::json& j, absl::string_vie
 
 absl::StatusOr<TrainConfig> TrainPreset(absl::string_view name) {
   TrainConfig c;
+  // Every new model gets the root rows' own path (StaeConfig::root_path says why).
+  c.model.root_path = true;
   if (name == "cpu") {
     // Half the authors' codec channels: the per-frame convolutions over 258 rows cost more
     // than the transformer on a CPU, and halving them doubled the step rate (~0.5 -> ~1

@@ -1,6 +1,8 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -63,6 +65,29 @@ TEST(Stae, ForwardShape) {
   torch::Tensor out = stae->forward(RandomInput(c, 3, 11));
   EXPECT_EQ(out.sizes(), torch::IntArrayRef({3, 11, c.k + 2, 3}));
   EXPECT_TRUE(out.isfinite().all().item<bool>());
+}
+
+// With root_path a frame's root rows have their own embedding and head, which a model
+// without it (every bundle before it) lacks; the head starts at zero, so the root rows of
+// a new model's prediction start as the spectral decoder's alone.
+TEST(Stae, RootPathGivesTheRootRowsTheirOwnEmbeddingAndHead) {
+  torch::manual_seed(3);
+  StaeConfig c = TinyConfig();
+  std::set<std::string> plain_names, rooted_names;
+  for (const auto& p : Stae(c)->named_parameters()) plain_names.insert(p.key());
+  c.root_path = true;
+  Stae stae(c);
+  for (const auto& p : stae->named_parameters()) rooted_names.insert(p.key());
+  for (const char* name : {"root_in.weight", "root_in.bias", "root_out.weight", "root_out.bias"}) {
+    EXPECT_EQ(plain_names.count(name), 0u) << name;
+    EXPECT_EQ(rooted_names.count(name), 1u) << name;
+  }
+  EXPECT_EQ(rooted_names.size(), plain_names.size() + 4);
+  for (const auto& p : stae->named_parameters()) {
+    if (p.key().rfind("root_out.", 0) == 0) {
+      EXPECT_EQ(p.value().abs().max().item<float>(), 0.0f) << p.key();
+    }
+  }
 }
 
 TEST(Stae, RefusesTooManyFramesOrRows) {
@@ -137,9 +162,10 @@ TEST(DynamicEncoder, TextEmbeddingIgnoresPadding) {
 
 // A bundle with untrained weights on the small procedural body: enough to test the
 // plumbing (guidance rows, save and load, checks).
-ModelBundle TinyBundle() {
+ModelBundle TinyBundle(bool root_path = false) {
   const BodyModel& body = testing::SharedProceduralBody(2000);
   StaeConfig c = TinyConfig();
+  c.root_path = root_path;
   ModelBundle b;
   b.config = c;
   b.diffusion_steps = 100;
@@ -343,6 +369,31 @@ TEST(ModelBundle, SavesAndLoadsExactly) {
   EXPECT_TRUE(torch::equal(bundle.stae->forward(in), loaded->stae->forward(in)));
   torch::Tensor c = torch::randn({2, bundle.config.k, 3});
   EXPECT_TRUE(torch::equal(bundle.shape.Embed(c), loaded->shape.Embed(c)));
+}
+
+// The root rows' own path (StaeConfig::root_path): its weights travel with the bundle and
+// the loaded model predicts exactly as the saved one; a bundle without it (every bundle
+// written before it, the 15 Dec 2026 default among them) loads without it.
+TEST(ModelBundle, SavesAndLoadsTheRootPath) {
+  torch::manual_seed(9);
+  ModelBundle bundle = TinyBundle(/*root_path=*/true);
+  {
+    torch::NoGradGuard no_grad;  // a head that is no longer zero, as after training
+    for (auto& p : bundle.stae->named_parameters()) {
+      if (p.key().rfind("root_out.", 0) == 0) p.value().normal_();
+    }
+  }
+  absl::StatusOr<ModelBundle> loaded = SavedAndLoaded(bundle, "rooted.smdmodel");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_TRUE(loaded->config.root_path);
+  torch::NoGradGuard no_grad;
+  StaeInput in = RandomInput(bundle.config, 2, 5);
+  EXPECT_TRUE(torch::equal(bundle.stae->forward(in), loaded->stae->forward(in)));
+
+  ModelBundle plain = TinyBundle();
+  absl::StatusOr<ModelBundle> plain_loaded = SavedAndLoaded(plain, "plain.smdmodel");
+  ASSERT_TRUE(plain_loaded.ok()) << plain_loaded.status();
+  EXPECT_FALSE(plain_loaded->config.root_path);
 }
 
 TEST(ModelBundle, CarriesTheShapeSpaceOfItsBodyModel) {

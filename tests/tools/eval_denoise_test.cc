@@ -18,7 +18,8 @@ namespace {
 std::string ReadAll(const std::string& path) { return ReadFileToString(path).value_or(""); }
 
 // From nearly clean walks (t = 50 of 1000) any model that denoises keeps the crops' pace;
-// both rows cover every reported noise level; an action the dataset lacks is refused.
+// every row (the swapped-root ones too) covers every reported noise level; an action the
+// dataset lacks is refused.
 TEST(SmdEvalDenoise, KeepsTheCropsPaceFromNearlyCleanDataAndNamesABadAction) {
   const std::string source = SMD_SOURCE_DIR;
   const std::string dir = testing::MakeTempDirectory("smd_eval_denoise");
@@ -47,7 +48,10 @@ TEST(SmdEvalDenoise, KeepsTheCropsPaceFromNearlyCleanDataAndNamesABadAction) {
   ASSERT_EQ(m["sampler_path_speed"].size(), 7u);
   EXPECT_EQ(m["timesteps"][0].get<int>(), 1000);
   EXPECT_NEAR(m["noised_data_speed"][6].get<double>(), crops, 0.2 * crops) << m.dump();
-  for (const nlohmann::json& v : m["sampler_path_speed"]) EXPECT_TRUE(std::isfinite(v.get<double>()));
+  for (const char* row : {"sampler_path_speed", "path_with_noised_root_speed", "noised_with_path_root_speed"}) {
+    ASSERT_EQ(m[row].size(), 7u) << row;
+    for (const nlohmann::json& v : m[row]) EXPECT_TRUE(std::isfinite(v.get<double>())) << row;
+  }
   EXPECT_NE(ReadAll(dir + "/walk.log").find("sampler path"), std::string::npos);
 
   const int bad = run("moonwalk", "bad");

@@ -10,6 +10,13 @@
 // walks on the spot although every training loss looks fine (docs/MODEL.md, "Why the
 // trial model did not travel"); `smd eval shape` only sees the end of the path.
 //
+// Which rows set the pace: at each level the command also predicts from the sampler path's
+// x_t with its two root rows (rotation, velocity) taken from the noised crops' x_t at the
+// same t, and from the noised crops' x_t with the path's root rows. A prediction that
+// follows the mesh rows (the body's pose) rather than the root rows shows that the model
+// reads its pace from the pose, so a path whose early poses are blurred, without a gait,
+// slows down whatever its root rows say.
+//
 // Speed: the mean over crops and frames of the root velocity row's forward (+Z) component
 // in the heading frame (core/model/root_trajectory.h), in m/s. Every crop starts facing +Z
 // (MotionTrainingSet). Seeded: the same flags give the same numbers.
@@ -92,6 +99,11 @@ absl::Status DrawCrops(const MotionTrainingSet& set, ModelBundle& bundle,
   return absl::OkStatus();
 }
 
+// `mesh_from` [B, F, k + 2, 3] with its root rows (k, k + 1) taken from `root_from`.
+torch::Tensor WithRootRows(const torch::Tensor& mesh_from, const torch::Tensor& root_from, int k) {
+  return torch::cat({mesh_from.slice(2, 0, k), root_from.slice(2, k)}, 2);
+}
+
 // The guided x0 prediction [B, F, k + 2, 3] of every crop at timestep t.
 absl::StatusOr<torch::Tensor> Guided(ModelBundle& bundle, const torch::Tensor& x_t, int t,
                                      const torch::Tensor& dynamic, const torch::Tensor& shapes,
@@ -139,8 +151,9 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
     torch::Tensor x0_n = bundle.normalizer.Normalize(ToRootVelocity(x0));
     const int64_t B = x0_n.size(0);
 
-    std::vector<double> noised, along;
+    std::vector<double> noised, along, path_data_root, data_path_root;
     std::vector<int> levels;
+    std::vector<torch::Tensor> noised_x, path_x;  // x_t at each level
     for (double level : kLevels) {
       const int t = std::max(1, static_cast<int>(level * T + 0.5));
       levels.push_back(t);
@@ -149,6 +162,7 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
       torch::Tensor x_t = schedule.QSample(x0_n, torch::full({B}, t, torch::kInt64).to(x0_n.device()), noise);
       SMD_ASSIGN_OR_RETURN(torch::Tensor pred, Guided(bundle, x_t, t, dynamic, shapes, options.guidance));
       noised.push_back(ForwardSpeed(bundle, pred));
+      noised_x.push_back(x_t);
     }
     // The sampler's path: the prediction at the first step at or below each level.
     SMD_ASSIGN_OR_RETURN(SamplingPlan plan, SamplingPlan::Create(schedule, options.sampler));
@@ -160,23 +174,37 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
       SMD_ASSIGN_OR_RETURN(torch::Tensor pred, Guided(bundle, x, t, dynamic, shapes, options.guidance));
       while (next < levels.size() && (t <= levels[next] || i + 1 == plan.num_steps())) {
         along.push_back(ForwardSpeed(bundle, pred));
+        path_x.push_back(x);
         ++next;
       }
       torch::Tensor noise;
       if (plan.NeedsNoise(i)) noise = torch::randn(x.sizes(), gen, torch::kFloat32).to(x.device());
       x = plan.Step(i, x, pred, noise);
     }
+    const int k = bundle.config.k;
+    for (size_t l = 0; l < levels.size(); ++l) {
+      SMD_ASSIGN_OR_RETURN(torch::Tensor a, Guided(bundle, WithRootRows(path_x[l], noised_x[l], k), levels[l],
+                                                   dynamic, shapes, options.guidance));
+      SMD_ASSIGN_OR_RETURN(torch::Tensor b, Guided(bundle, WithRootRows(noised_x[l], path_x[l], k), levels[l],
+                                                   dynamic, shapes, options.guidance));
+      path_data_root.push_back(ForwardSpeed(bundle, a));
+      data_path_root.push_back(ForwardSpeed(bundle, b));
+    }
     const double data = ForwardSpeed(bundle, x0_n);
     std::printf("\nmodel: %s (%s-%d, guidance %.2f/%.2f); the crops: %.2f\n", path.c_str(),
                 SamplerKindName(options.sampler.kind), options.sampler.steps,
                 options.guidance.dynamic, options.guidance.shape, data);
-    std::string header = "  t            ", a = "  noised data  ", b = "  sampler path ";
+    std::string header = "  t                           ", a = "  noised data                 ",
+                b = "  sampler path                ", c = "  path, noised data's root    ",
+                d = "  noised data, path's root    ";
     for (size_t l = 0; l < levels.size(); ++l) {
       absl::StrAppend(&header, absl::StrFormat("%6d", levels[l]));
       absl::StrAppend(&a, absl::StrFormat("%6.2f", noised[l]));
       absl::StrAppend(&b, absl::StrFormat("%6.2f", along[l]));
+      absl::StrAppend(&c, absl::StrFormat("%6.2f", path_data_root[l]));
+      absl::StrAppend(&d, absl::StrFormat("%6.2f", data_path_root[l]));
     }
-    std::printf("%s\n%s\n%s\n", header.c_str(), a.c_str(), b.c_str());
+    std::printf("%s\n%s\n%s\n%s\n%s\n", header.c_str(), a.c_str(), b.c_str(), c.c_str(), d.c_str());
     report.push_back({{"model", path},
                       {"sampler", SamplerKindName(options.sampler.kind)},
                       {"steps", options.sampler.steps},
@@ -184,7 +212,9 @@ absl::Status RunDenoise(const DenoiseArgs& args) {
                       {"crops_speed", data},
                       {"timesteps", levels},
                       {"noised_data_speed", noised},
-                      {"sampler_path_speed", along}});
+                      {"sampler_path_speed", along},
+                      {"path_with_noised_root_speed", path_data_root},
+                      {"noised_with_path_root_speed", data_path_root}});
   }
   if (!args.json.empty()) {
     nlohmann::json j = {{"dataset", args.dataset}, {"split", args.split}, {"action", args.action},
