@@ -2,14 +2,17 @@
 # Reproduces the default model, models/smd-default.smdmodel, from this repository and the
 # open data beside it: smd's procedural bodies and motions with the CMU motion capture of
 # ../shared/data/cmu-mocap mixed in (a quarter of the training samples; docs/MODEL.md "Real
-# capture in the training data"), the `cpu` presets, fixed seeds. About 30 min for the
-# dataset, 11 for the shape encoder and 55 of training on 2 CPU cores; every stage shows
-# progress, and the training stage resumes from its checkpoint if interrupted.
+# capture in the training data"), the `cpu` presets, fixed seeds. About 15 min for the
+# dataset, 8 for the shape encoder and 50-65 of training on 2 CPU cores (22 Dec 2026);
+# every stage shows progress, and the training stage resumes from its checkpoint if
+# interrupted. One LibTorch thread unless OMP_NUM_THREADS says otherwise: on 2 cores it
+# trains 2-3.5x faster than two (docs/PERFORMANCE.md, "Training threads").
 #
 #   scripts/train-default-model.sh            (work in out/default-model)
 #   SMD_SHARED_DATA=/data scripts/train-default-model.sh   (the open data elsewhere)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
 smd="${SMD_BUILD_DIR:-build}/tools/smd"
 work="${SMD_WORK_DIR:-out/default-model}"
 cmu="${SMD_SHARED_DATA:-../shared/data}/cmu-mocap"
