@@ -6,29 +6,25 @@
 // that their performer ids, "bvh/02" and so on, and therefore their splits are the real
 // ones): two of a training performer (02), one of a validation performer (06) and one of a
 // held-out performer (01).
-#include <cstdlib>
 #include <filesystem>
-#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
-#include "core/util/file_util.h"
 #include "tests/testing/shared_data.h"
+#include "tests/testing/smd_command.h"
 #include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
 
-std::string ReadAll(const std::string& path) { return ReadFileToString(path).value_or(""); }
+using testing::ReadAll;
 
-// Runs `smd <args>` with its output in DIR/NAME.log; the exit status, or -1.
+// Runs `smd ARGS` with its output in DIR/NAME.log.
 int RunSmd(const std::string& dir, const std::string& name, const std::string& args) {
-  const std::string command = absl::StrCat(SMD_BINARY, " ", args, " > ", dir, "/", name, ".log 2>&1");
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunSmd(args, absl::StrCat(dir, "/", name, ".log"));
 }
 
 TEST(SmdDataBuild, MixesRealCaptureByPerformerAtTheWeightAndReportsIt) {

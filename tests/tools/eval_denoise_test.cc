@@ -8,14 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
-#include "core/util/file_util.h"
+#include "tests/testing/smd_command.h"
 #include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
 
-// The file's text, or "" if it cannot be read (a failed command may not have written it).
-std::string ReadAll(const std::string& path) { return ReadFileToString(path).value_or(""); }
+using testing::ReadAll;
 
 // From nearly clean walks (t = 50 of 1000) any model that denoises keeps the crops' pace;
 // every row (the swapped-root ones too) covers every reported noise level; an action the

@@ -5,7 +5,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -13,17 +12,13 @@
 
 #include "absl/strings/str_cat.h"
 #include "tests/testing/shared_data.h"
+#include "tests/testing/smd_command.h"
 #include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadAll;
 
 TEST(SmdEvalMotion, ReportsEveryRowWithRealAsTheCeilingAndItsHtmlOpensInChromium) {
   const std::string source = SMD_SOURCE_DIR;

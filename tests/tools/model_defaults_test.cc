@@ -1,31 +1,24 @@
 // `smd model defaults` as users run it: the real smd binary on a copy of the bundled model.
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "absl/strings/str_cat.h"
+#include "tests/testing/smd_command.h"
 #include "tests/testing/temp_directory.h"
 
 namespace smd {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadAll;
 
 // Runs `smd ARGS`; returns its exit code and sets *output to what it printed.
 int RunSmd(const std::string& args, const std::string& dir, std::string* output) {
   const std::string log = dir + "/smd.log";
-  const int status = std::system(absl::StrCat(SMD_BINARY, " ", args, " > ", log, " 2>&1").c_str());
+  const int status = testing::RunSmd(args, log);
   *output = ReadAll(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return status;
 }
 
 TEST(SmdModelDefaults, SetsWhatLaterCallsUseAndKeepsTheWeights) {
